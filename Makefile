@@ -1,0 +1,43 @@
+# The two commands of the README: `make demo` and `make test`.
+# Both do all set-up on a fresh machine: Debian packages (apt-get), a Python
+# venv with the pinned requirements, the release build and the packaging.
+SHELL := /bin/bash
+VENV ?= .venv
+PY := $(VENV)/bin/python
+CARGO ?= cargo
+FMU := target/fmu/MovingCantileverBeam.fmu
+
+.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench clean
+
+sysdeps:
+	@bash .ci/sysdeps.sh
+
+venv: $(VENV)/.stamp
+$(VENV)/.stamp: requirements.txt
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install --disable-pip-version-check -q -r requirements.txt
+	touch $@
+
+fmu:
+	$(CARGO) run -p packaging --release -q
+
+lint:
+	$(CARGO) fmt --all -- --check
+	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
+
+cargo-test:
+	$(CARGO) test --workspace --release
+
+pytest: venv fmu
+	$(PY) -m pytest -q tests/python
+
+test: sysdeps venv lint cargo-test fmu pytest
+
+demo: sysdeps venv fmu
+	$(PY) examples/paper_example1.py
+
+bench:
+	$(CARGO) bench --workspace
+
+clean:
+	rm -rf target out $(VENV)

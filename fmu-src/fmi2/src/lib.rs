@@ -1,0 +1,1 @@
+//! Model-agnostic FMI 2.0 co-simulation layer.
