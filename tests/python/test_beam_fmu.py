@@ -1,0 +1,253 @@
+"""End-to-end tests of MovingCantileverBeam.fmu through fmpy (issue 4)."""
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.validation import validate_fmu
+
+from fmuutil import Instance
+
+CONTRACT = [
+    "beam.L", "beam.tipMass", "beam.tipInertia", "beam.rho", "beam.EI", "beam.damping",
+    "model.discretization", "model.elements", "model.degree", "model.modes",
+    "model.staticCorrection", "planner.drivesCart", "planner.t0", "planner.T", "planner.s",
+    "planner.N", "planner.y0", "planner.yT", "cart.position", "cart.velocity",
+    "cart.acceleration", "drive.position", "drive.velocity", "drive.acceleration",
+    "ff.position", "ff.velocity", "ff.acceleration", "ff.tipPosition", "ff.tipRotation",
+    "tip.position", "tip.velocity", "tip.rotation", "base.force", "base.moment",
+    "beam.vibrationEnergy", "probe.x", "probe.w",
+] + [f"shape.w{i}" for i in range(11)] + [f"beam.omega{i}" for i in range(1, 6)]
+
+
+def test_validates(beam_fmu):
+    assert validate_fmu(str(beam_fmu)) == []
+
+
+def test_contract_variables_present(beam_md):
+    names = {v.name for v in beam_md.modelVariables}
+    missing = [n for n in CONTRACT if n not in names]
+    assert missing == []
+    assert beam_md.coSimulation.modelIdentifier == "MovingCantileverBeam"
+    assert beam_md.defaultExperiment.stopTime == "4" or float(beam_md.defaultExperiment.stopTime) == 4.0
+
+
+def test_default_experiment_moves_tip_and_rests(beam_fmu):
+    res = simulate_fmu(
+        str(beam_fmu),
+        output=["tip.position", "beam.vibrationEnergy", "drive.position"],
+        output_interval=0.001,
+    )
+    t = res["time"]
+    assert res["tip.position"][0] == pytest.approx(0.3, abs=1e-12)
+    after = t >= 3.0 + 1e-9
+    assert np.max(np.abs(res["tip.position"][after])) < 1e-9
+    energy_after = np.max(res["beam.vibrationEnergy"][after])
+    print(f"vibration energy after the move: {energy_after:.3e} J")
+    assert energy_after < 1e-12
+    assert np.max(res["beam.vibrationEnergy"]) > 1e-6  # the beam did vibrate during the move
+
+
+def run(md, unzip_dir, stop=3.5, h=1e-3, names=("tip.position",), **params):
+    inst = Instance(md, unzip_dir)
+    inst.initialize(**params)
+    n = int(round(stop / h))
+    out = np.empty((n + 1, len(names)))
+    out[0] = inst.get_reals(names)
+    for k in range(n):
+        inst.step(h)
+        out[k + 1] = inst.get_reals(names)
+    inst.free()
+    return out
+
+
+def test_parameter_T_takes_effect(beam_md, beam_dir):
+    out = run(beam_md, beam_dir, stop=2.0, h=1e-2, names=("ff.position", "beam.vibrationEnergy"), planner__T=1.5)
+    t = np.arange(out.shape[0]) * 1e-2
+    assert abs(out[t >= 1.5 - 1e-9, 0]).max() < 1e-12  # the planned input reaches 0 at T = 1.5
+    assert out[t >= 1.5 + 1e-9, 1].max() < 1e-12
+
+
+def test_heavier_tip_mass_lowers_frequency(beam_md, beam_dir):
+    base = Instance(beam_md, beam_dir)
+    base.initialize()
+    heavy = Instance(beam_md, beam_dir, name="heavy")
+    heavy.initialize(beam__tipMass=1.6)
+    assert heavy.get("beam.omega1") < 0.6 * base.get("beam.omega1")
+    base.free()
+    heavy.free()
+
+
+def test_other_EI_and_fd_take_effect(beam_md, beam_dir):
+    ref = Instance(beam_md, beam_dir)
+    ref.initialize()
+    stiff = Instance(beam_md, beam_dir, name="stiff")
+    stiff.initialize(beam__EI="4*0.29*(1+3*x)")
+    # omega scales with sqrt(EI): exactly a factor 2 for a uniformly scaled EI
+    assert stiff.get("beam.omega1") == pytest.approx(2 * ref.get("beam.omega1"), rel=1e-9)
+    fd = Instance(beam_md, beam_dir, name="fd")
+    fd.initialize(model__discretization="fd")
+    rel = abs(fd.get("beam.omega1") / ref.get("beam.omega1") - 1)
+    print(f"fd vs fem omega1 relative difference: {rel:.2e}")
+    assert 1e-12 < rel < 1e-3
+    for i in (ref, stiff, fd):
+        i.free()
+
+
+def test_example2_initial_state(beam_md, beam_dir):
+    out = run(
+        beam_md, beam_dir, stop=3.5, h=1e-3,
+        names=("tip.position", "ff.tipPosition", "beam.vibrationEnergy"),
+        planner__y0="1 + 10*t^2*exp(-2*t)",
+    )
+    assert out[0, 0] == pytest.approx(1.0, abs=1e-9)  # y0(0) = 1
+    assert np.max(np.abs(out[:, 0] - out[:, 1])) < 1e-8
+    assert out[-1, 2] < 1e-12
+
+
+def external_drive_error(md, unzip_dir, h, stop=3.5):
+    """Internal drive vs the planner's ff.* fed back into cart.* by this master."""
+    ref = run(md, unzip_dir, stop=stop, h=h)
+    inst = Instance(md, unzip_dir, name="external")
+    inst.initialize(planner__drivesCart=False)
+    ff = ["ff.position", "ff.velocity", "ff.acceleration"]
+    cart = [inst.vr(n) for n in ("cart.position", "cart.velocity", "cart.acceleration")]
+    acc_vr = inst.vr("cart.acceleration")
+    tip = [inst.get("tip.position")]
+    n = int(round(stop / h))
+    for _ in range(n):
+        inst.slave.setReal(cart, inst.get_reals(ff))
+        slope = inst.slave.getRealOutputDerivatives([inst.vr("ff.acceleration")], [1])
+        inst.slave.setRealInputDerivatives([acc_vr], [1], slope)
+        inst.step(h)
+        tip.append(inst.get("tip.position"))
+    inst.free()
+    return np.max(np.abs(np.array(tip) - ref[:, 0]))
+
+
+def test_external_drive_matches_internal_second_order(beam_md, beam_dir):
+    steps = [4e-3, 2e-3, 1e-3]
+    errs = [external_drive_error(beam_md, beam_dir, h) for h in steps]
+    print("\n h        max |tip_ext - tip_int|   order")
+    for i, (h, e) in enumerate(zip(steps, errs)):
+        order = "" if i == 0 else f"{np.log(errs[i - 1] / e) / np.log(steps[i - 1] / h):.2f}"
+        print(f" {h:.0e}   {e:.3e}              {order}")
+    assert errs[-1] < 1e-7
+    orders = [np.log(errs[i] / errs[i + 1]) / np.log(steps[i] / steps[i + 1]) for i in range(2)]
+    assert all(1.8 < p < 2.3 for p in orders)
+
+
+def test_state_roundtrip_bitwise(beam_md, beam_dir):
+    names = ["tip.position", "tip.velocity", "base.force", "beam.vibrationEnergy"]
+    inst = Instance(beam_md, beam_dir)
+    inst.initialize()
+    for _ in range(700):
+        inst.step(1e-3)
+    state = inst.slave.getFMUstate()
+    t_saved = inst.time
+    first = []
+    for _ in range(500):
+        inst.step(1e-3)
+        first.append(inst.get_reals(names))
+    inst.slave.setFMUstate(state)
+    inst.time = t_saved
+    second = []
+    for _ in range(500):
+        inst.step(1e-3)
+        second.append(inst.get_reals(names))
+    assert np.array_equal(np.array(first), np.array(second))
+
+    inst.slave.setFMUstate(state)
+    blob = inst.slave.serializeFMUstate(state)
+    inst.slave.freeFMUstate(state)
+    inst.free()
+    fresh = Instance(beam_md, beam_dir, name="fresh")
+    fresh.initialize()
+    st = fresh.slave.deSerializeFMUstate(blob)
+    fresh.slave.setFMUstate(st)
+    fresh.time = t_saved
+    third = []
+    for _ in range(500):
+        fresh.step(1e-3)
+        third.append(fresh.get_reals(names))
+    assert np.array_equal(np.array(first), np.array(third))
+
+    for bad in (blob[: len(blob) // 2], blob[:-1] + bytes([blob[-1] ^ 1]), b""):
+        with pytest.raises(FMICallException):
+            fresh.slave.deSerializeFMUstate(bad)
+    fresh.slave.freeFMUstate(st)
+    fresh.free()
+
+
+def test_instances_are_independent(beam_md, beam_dir):
+    a = Instance(beam_md, beam_dir, name="a")
+    b = Instance(beam_md, beam_dir, name="b")
+    a.initialize()
+    b.initialize(planner__T=1.5, beam__tipMass=0.8)
+    alone = run(beam_md, beam_dir, stop=1.0, h=1e-3)
+    ta = []
+    for _ in range(1000):
+        a.step(1e-3)
+        b.step(1e-3)
+        ta.append(a.get("tip.position"))
+    assert np.array_equal(np.array(ta), alone[1:, 0])
+    assert b.get("tip.position") != a.get("tip.position")
+    a.free()
+    b.free()
+
+
+@pytest.mark.parametrize(
+    "params",
+    [
+        {"beam.L": -0.5},
+        {"beam.rho": "0.11*(1+3*"},
+        {"beam.EI": "x - 0.1"},
+        {"planner.s": 2.5},
+        {"planner.T": 0.0},
+        {"model.modes": 0},
+    ],
+)
+def test_bad_parameters_refused_at_initialization(beam_md, beam_dir, params):
+    inst = Instance(beam_md, beam_dir)
+    inst.slave.setupExperiment(startTime=0.0)
+    inst.slave.enterInitializationMode()
+    try:
+        inst.set_values(params)
+    except FMICallException:
+        inst.slave.freeInstance()
+        return  # refused already at the setter: also an error, as required
+    with pytest.raises(FMICallException):
+        inst.slave.exitInitializationMode()
+    inst.slave.freeInstance()
+
+
+def _before_init(inst):
+    inst.slave.doStep(0.0, 1e-3)
+
+
+BAD_CALLS = {
+    "doStep before initialization": (None, _before_init),
+    "fixed parameter set after initialization": ({}, lambda i: i.slave.setReal([i.vr("beam.L")], [0.7])),
+    "unknown value reference": ({}, lambda i: i.slave.getReal([999999])),
+    "negative step": ({}, lambda i: i.slave.doStep(0.0, -1e-3)),
+    "wrong communication point": ({}, lambda i: i.slave.doStep(0.5, 1e-3)),
+    "NaN input": (
+        {"planner__drivesCart": False},
+        lambda i: i.slave.setReal([i.vr("cart.acceleration")], [float("nan")]),
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_CALLS))
+def test_bad_call_returns_error_and_process_lives(beam_md, beam_dir, case):
+    params, call = BAD_CALLS[case]
+    inst = Instance(beam_md, beam_dir, name=case)
+    if params is not None:
+        inst.initialize(**params)
+    with pytest.raises(FMICallException) as err:
+        call(inst)
+    assert "error" in str(err.value)
+    errors = [m for status, _, m in inst.messages if status == 3]
+    print(f"{case}: {errors}")
+    assert errors, "an fmi2Error must come with a logged message"
+    inst.slave.freeInstance()
