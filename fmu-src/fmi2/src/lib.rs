@@ -10,7 +10,13 @@
 //! message through the importer's logger.
 
 pub mod c_types;
+pub mod demo;
+pub mod envelope;
+mod export;
+pub mod ffi;
 pub mod guid;
+pub mod instance;
+pub mod logger;
 pub mod model;
 pub mod state_machine;
 pub mod variables;

@@ -178,9 +178,10 @@ pub fn settable(
             State::Instantiated | State::InitializationMode | State::StepComplete
         ),
         C::Parameter => {
-            let before_end_of_init = matches!(state, State::Instantiated | State::InitializationMode)
-                && variability != V::Constant
-                && initial != Some(I::Calculated);
+            let before_end_of_init =
+                matches!(state, State::Instantiated | State::InitializationMode)
+                    && variability != V::Constant
+                    && initial != Some(I::Calculated);
             let tunable_after = state == State::StepComplete && variability == V::Tunable;
             before_end_of_init || tunable_after
         }
