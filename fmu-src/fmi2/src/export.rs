@@ -2,7 +2,7 @@
 
 /// Export the FMI 2.0 co-simulation API for a [`crate::Model`] type from the calling cdylib.
 ///
-/// ```ignore
+/// ```text
 /// fmi2::export_fmi2!(my_crate::MyModel);
 /// ```
 ///

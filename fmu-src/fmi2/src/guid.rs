@@ -127,3 +127,84 @@ pub fn guid(def: &ModelDefinition) -> String {
         &hex[20..32]
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::variables::{Kind, Variable};
+
+    #[test]
+    fn guid_has_uuid_shape_and_is_stable() {
+        let g = guid(&crate::demo::DEFINITION);
+        assert_eq!(g.len(), 38);
+        assert!(g.starts_with('{') && g.ends_with('}'));
+        let dashes: Vec<usize> = g.match_indices('-').map(|(i, _)| i).collect();
+        assert_eq!(dashes, vec![9, 14, 19, 24]);
+        assert_eq!(g, guid(&crate::demo::DEFINITION));
+    }
+
+    #[test]
+    fn every_field_change_changes_the_guid() {
+        let base = crate::demo::DEFINITION;
+        let g0 = guid(&base);
+        let v0 = base.variables[0];
+        let variants: Vec<Variable> = vec![
+            Variable { name: "kk", ..v0 },
+            Variable {
+                value_reference: 99,
+                ..v0
+            },
+            Variable {
+                description: "other",
+                ..v0
+            },
+            Variable {
+                causality: crate::Causality::Input,
+                ..v0
+            },
+            Variable {
+                variability: crate::Variability::Tunable,
+                ..v0
+            },
+            Variable {
+                initial: None,
+                ..v0
+            },
+            Variable {
+                kind: Kind::real(Some(2.0), Some("1/s")),
+                ..v0
+            },
+            Variable {
+                kind: Kind::real(Some(1.0), None),
+                ..v0
+            },
+            Variable {
+                kind: Kind::Real {
+                    start: Some(1.0),
+                    unit: Some("1/s"),
+                    min: Some(0.0),
+                    max: None,
+                },
+                ..v0
+            },
+            Variable {
+                dependencies: &[2],
+                ..v0
+            },
+        ];
+        for v in variants {
+            let mut vars = base.variables.to_vec();
+            vars[0] = v;
+            let leaked: &'static [Variable] = Box::leak(vars.into_boxed_slice());
+            let def = ModelDefinition {
+                variables: leaked,
+                ..base
+            };
+            assert_ne!(guid(&def), g0, "{v:?}");
+        }
+        let mut info = base.info;
+        info.model_identifier = "Other";
+        assert_ne!(guid(&ModelDefinition { info, ..base }), g0);
+        assert_ne!(guid(&ModelDefinition { units: &[], ..base }), g0);
+    }
+}

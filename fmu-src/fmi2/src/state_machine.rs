@@ -188,3 +188,151 @@ pub fn settable(
         C::CalculatedParameter | C::Output | C::Local | C::Independent => false,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Causality as C, Initial as I, Variability as V};
+
+    /// The standard's table (section 4.2.4), written out independently of the masks above:
+    /// for each function, the states in which it may be called.
+    fn expected(f: Function) -> &'static [State] {
+        use State::*;
+        match f {
+            Function::SetDebugLogging => &[
+                Instantiated,
+                InitializationMode,
+                StepComplete,
+                StepInProgress,
+                StepFailed,
+                StepCanceled,
+                Terminated,
+                Error,
+            ],
+            Function::FreeInstance | Function::Reset | Function::FmuState => &[
+                Instantiated,
+                InitializationMode,
+                StepComplete,
+                StepFailed,
+                StepCanceled,
+                Terminated,
+                Error,
+            ],
+            Function::SetupExperiment | Function::EnterInitializationMode => &[Instantiated],
+            Function::ExitInitializationMode => &[InitializationMode],
+            Function::Terminate => &[StepComplete, StepFailed],
+            Function::GetValue | Function::GetDirectionalDerivative => &[
+                InitializationMode,
+                StepComplete,
+                StepFailed,
+                StepCanceled,
+                Terminated,
+                Error,
+            ],
+            Function::SetValue | Function::SetRealInputDerivatives => {
+                &[Instantiated, InitializationMode, StepComplete]
+            }
+            Function::GetRealOutputDerivatives => {
+                &[StepComplete, StepFailed, StepCanceled, Terminated, Error]
+            }
+            Function::DoStep => &[StepComplete],
+            Function::CancelStep => &[StepInProgress],
+            Function::GetStatus => &[StepComplete, StepInProgress, StepFailed, Terminated],
+        }
+    }
+
+    const FUNCTIONS: [Function; 16] = [
+        Function::SetDebugLogging,
+        Function::FreeInstance,
+        Function::SetupExperiment,
+        Function::EnterInitializationMode,
+        Function::ExitInitializationMode,
+        Function::Terminate,
+        Function::Reset,
+        Function::GetValue,
+        Function::SetValue,
+        Function::FmuState,
+        Function::GetDirectionalDerivative,
+        Function::SetRealInputDerivatives,
+        Function::GetRealOutputDerivatives,
+        Function::DoStep,
+        Function::CancelStep,
+        Function::GetStatus,
+    ];
+
+    #[test]
+    fn masks_match_the_standard_table() {
+        for f in FUNCTIONS {
+            for s in State::ALL {
+                assert_eq!(f.allowed_in(s), expected(f).contains(&s), "{f:?} in {s:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn state_bits_are_distinct() {
+        let mut all = 0u32;
+        for s in State::ALL {
+            assert_eq!(all & s.bit(), 0, "{s:?}");
+            all |= s.bit();
+        }
+    }
+
+    /// The normal life cycle, walked through masks and transitions only.
+    #[test]
+    fn life_cycle_walk() {
+        let mut s = State::Instantiated;
+        let walk = [
+            Function::SetupExperiment,
+            Function::EnterInitializationMode,
+            Function::SetValue,
+            Function::ExitInitializationMode,
+            Function::DoStep,
+            Function::GetValue,
+            Function::DoStep,
+            Function::Terminate,
+            Function::GetValue,
+            Function::Reset,
+            Function::SetupExperiment,
+        ];
+        let mut seen = vec![];
+        for f in walk {
+            assert!(f.allowed_in(s), "{f:?} in {s:?}");
+            if let Some(n) = f.next_state() {
+                s = n;
+            }
+            seen.push(s);
+        }
+        assert_eq!(seen[4], State::StepComplete);
+        assert_eq!(seen[7], State::Terminated);
+        assert_eq!(s, State::Instantiated);
+        assert!(!Function::DoStep.allowed_in(State::Instantiated));
+        assert!(!Function::DoStep.allowed_in(State::Terminated));
+        assert!(!Function::ExitInitializationMode.allowed_in(State::Instantiated));
+    }
+
+    #[test]
+    fn setter_rules_follow_causality_and_variability() {
+        use State::*;
+        let fixed = (C::Parameter, V::Fixed, Some(I::Exact));
+        let tunable = (C::Parameter, V::Tunable, Some(I::Exact));
+        let input = (C::Input, V::Continuous, None);
+        let output = (C::Output, V::Continuous, Some(I::Calculated));
+        let calc = (C::CalculatedParameter, V::Fixed, Some(I::Calculated));
+        let cases = [
+            (Instantiated, fixed, true),
+            (InitializationMode, fixed, true),
+            (StepComplete, fixed, false),
+            (StepComplete, tunable, true),
+            (Terminated, tunable, false),
+            (Instantiated, input, true),
+            (StepComplete, input, true),
+            (InitializationMode, output, false),
+            (Instantiated, calc, false),
+            (Error, input, false),
+        ];
+        for (state, (c, v, i), ok) in cases {
+            assert_eq!(settable(state, c, v, i), ok, "{state:?} {c:?} {v:?}");
+        }
+    }
+}
