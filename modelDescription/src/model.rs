@@ -1,0 +1,273 @@
+//! The typed document.
+
+use fmi2::{Causality, Initial, Kind, ModelDefinition};
+use serde::Serialize;
+
+use crate::validate::{validate, TableError};
+
+/// `<fmiModelDescription>` and everything in it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelDescription {
+    /// `modelName`.
+    pub model_name: String,
+    /// `guid`.
+    pub guid: String,
+    /// `description`.
+    pub description: String,
+    /// `author`.
+    pub author: String,
+    /// `version`.
+    pub version: String,
+    /// `generationTool`.
+    pub generation_tool: String,
+    /// `<CoSimulation>`.
+    pub co_simulation: CoSimulation,
+    /// `<UnitDefinitions>`.
+    pub units: Vec<UnitDefinition>,
+    /// `<LogCategories>`: name, description.
+    pub log_categories: Vec<(String, String)>,
+    /// `<DefaultExperiment>`.
+    pub default_experiment: DefaultExperiment,
+    /// `<ModelVariables>`.
+    pub variables: Vec<ScalarVariable>,
+    /// `<ModelStructure>`.
+    pub model_structure: ModelStructure,
+}
+
+/// `<CoSimulation>` capabilities.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoSimulation {
+    /// `modelIdentifier`.
+    pub model_identifier: String,
+    /// `canHandleVariableCommunicationStepSize`.
+    pub can_handle_variable_communication_step_size: bool,
+    /// `canInterpolateInputs`.
+    pub can_interpolate_inputs: bool,
+    /// `maxOutputDerivativeOrder`.
+    pub max_output_derivative_order: u32,
+    /// `canGetAndSetFMUstate`.
+    pub can_get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate`.
+    pub can_serialize_fmu_state: bool,
+    /// `providesDirectionalDerivative`.
+    pub provides_directional_derivative: bool,
+    /// `canNotUseMemoryManagementFunctions`.
+    pub can_not_use_memory_management_functions: bool,
+}
+
+/// `<Unit>` with its `<BaseUnit>` exponents.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnitDefinition {
+    /// `name`.
+    pub name: String,
+    /// Exponents `kg, m, s, rad`.
+    pub kg: i32,
+    /// Exponent of m.
+    pub m: i32,
+    /// Exponent of s.
+    pub s: i32,
+    /// Exponent of rad.
+    pub rad: i32,
+}
+
+/// `<DefaultExperiment>`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DefaultExperiment {
+    /// `startTime`, s.
+    pub start_time: f64,
+    /// `stopTime`, s.
+    pub stop_time: f64,
+    /// `stepSize`, s.
+    pub step_size: f64,
+}
+
+/// A start value with its type.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum TypedAttributes {
+    /// `<Real>`.
+    Real {
+        /// `start`.
+        start: Option<f64>,
+        /// `unit`.
+        unit: Option<String>,
+        /// `min`.
+        min: Option<f64>,
+        /// `max`.
+        max: Option<f64>,
+    },
+    /// `<Integer>`.
+    Integer {
+        /// `start`.
+        start: Option<i32>,
+        /// `min`.
+        min: Option<i32>,
+        /// `max`.
+        max: Option<i32>,
+    },
+    /// `<Boolean>`.
+    Boolean {
+        /// `start`.
+        start: Option<bool>,
+    },
+    /// `<String>`.
+    String {
+        /// `start`.
+        start: Option<String>,
+    },
+}
+
+/// `<ScalarVariable>`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ScalarVariable {
+    /// `name`.
+    pub name: String,
+    /// `valueReference`.
+    pub value_reference: u32,
+    /// `description` (left out when empty).
+    pub description: String,
+    /// `causality`.
+    pub causality: &'static str,
+    /// `variability`.
+    pub variability: &'static str,
+    /// `initial` (left out when `None`).
+    pub initial: Option<&'static str>,
+    /// The type element.
+    pub typed: TypedAttributes,
+}
+
+/// `<Unknown index=".." dependencies="..">`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unknown {
+    /// 1-based index into `<ModelVariables>`.
+    pub index: usize,
+    /// 1-based indices of the knowns it depends on; `None` leaves the attribute out ("depends
+    /// on all knowns"), `Some(vec![])` writes `dependencies=""`.
+    pub dependencies: Option<Vec<usize>>,
+}
+
+/// `<ModelStructure>`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelStructure {
+    /// `<Outputs>`.
+    pub outputs: Vec<Unknown>,
+    /// `<InitialUnknowns>`.
+    pub initial_unknowns: Vec<Unknown>,
+}
+
+impl ModelDescription {
+    /// The document of `def`, after [`validate`].
+    pub fn from_definition(def: &ModelDefinition) -> Result<ModelDescription, TableError> {
+        validate(def)?;
+        let i = &def.info;
+        let variables = def
+            .variables
+            .iter()
+            .map(|v| ScalarVariable {
+                name: v.name.into(),
+                value_reference: v.value_reference,
+                description: v.description.into(),
+                causality: v.causality.as_str(),
+                variability: v.variability.as_str(),
+                initial: v.initial.map(Initial::as_str),
+                typed: match v.kind {
+                    Kind::Real {
+                        start,
+                        unit,
+                        min,
+                        max,
+                    } => TypedAttributes::Real {
+                        start,
+                        unit: unit.map(Into::into),
+                        min,
+                        max,
+                    },
+                    Kind::Integer { start, min, max } => {
+                        TypedAttributes::Integer { start, min, max }
+                    }
+                    Kind::Boolean { start } => TypedAttributes::Boolean { start },
+                    Kind::String { start } => TypedAttributes::String {
+                        start: start.map(Into::into),
+                    },
+                },
+            })
+            .collect();
+        let index = |vr: u32| {
+            def.xml_index(vr)
+                .ok_or(TableError::UnknownDependency { vr })
+        };
+        let mut outputs = Vec::new();
+        let mut initial_unknowns = Vec::new();
+        for (k, v) in def.variables.iter().enumerate() {
+            let idx = k + 1;
+            if v.causality == Causality::Output {
+                let mut deps = v
+                    .dependencies
+                    .iter()
+                    .map(|d| index(*d))
+                    .collect::<Result<Vec<_>, _>>()?;
+                deps.sort_unstable();
+                outputs.push(Unknown {
+                    index: idx,
+                    dependencies: Some(deps),
+                });
+            }
+            let initial_unknown = match v.causality {
+                Causality::Output => {
+                    matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
+                }
+                Causality::CalculatedParameter => true,
+                _ => false,
+            };
+            if initial_unknown {
+                initial_unknowns.push(Unknown {
+                    index: idx,
+                    dependencies: None,
+                });
+            }
+        }
+        Ok(ModelDescription {
+            model_name: i.model_name.into(),
+            guid: def.guid(),
+            description: i.description.into(),
+            author: i.author.into(),
+            version: i.version.into(),
+            generation_tool: i.generation_tool.into(),
+            co_simulation: CoSimulation {
+                model_identifier: i.model_identifier.into(),
+                can_handle_variable_communication_step_size: i
+                    .can_handle_variable_communication_step_size,
+                can_interpolate_inputs: i.max_input_derivative_order > 0,
+                max_output_derivative_order: i.max_output_derivative_order,
+                can_get_and_set_fmu_state: true,
+                can_serialize_fmu_state: true,
+                provides_directional_derivative: false,
+                can_not_use_memory_management_functions: true,
+            },
+            units: def
+                .units
+                .iter()
+                .map(|u| UnitDefinition {
+                    name: u.name.into(),
+                    kg: u.kg,
+                    m: u.m,
+                    s: u.s,
+                    rad: u.rad,
+                })
+                .collect(),
+            log_categories: fmi2::logger::LOG_CATEGORIES
+                .iter()
+                .map(|(n, d)| ((*n).into(), (*d).into()))
+                .collect(),
+            default_experiment: DefaultExperiment {
+                start_time: i.default_experiment.start_time,
+                stop_time: i.default_experiment.stop_time,
+                step_size: i.default_experiment.step_size,
+            },
+            variables,
+            model_structure: ModelStructure {
+                outputs,
+                initial_unknowns,
+            },
+        })
+    }
+}

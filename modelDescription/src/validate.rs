@@ -1,0 +1,103 @@
+//! Consistency checks of a variable table before it is written.
+
+use std::collections::HashSet;
+
+use fmi2::{Causality, Initial, Kind, ModelDefinition, Variability};
+
+/// A table that cannot be rendered as a valid modelDescription.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum TableError {
+    /// Two variables share a value reference.
+    #[error("value reference {vr} used by {first} and {second}")]
+    DuplicateValueReference {
+        /// The reference.
+        vr: u32,
+        /// First variable.
+        first: &'static str,
+        /// Second variable.
+        second: &'static str,
+    },
+    /// Two variables share a name.
+    #[error("variable name {0} used twice")]
+    DuplicateName(&'static str),
+    /// A Real uses a unit that `units` does not declare.
+    #[error("variable {name} uses undeclared unit {unit}")]
+    UndeclaredUnit {
+        /// Variable.
+        name: &'static str,
+        /// Unit.
+        unit: &'static str,
+    },
+    /// A start value is required (inputs, parameters, `initial` exact/approx) but missing.
+    #[error("variable {0} needs a start value")]
+    MissingStart(&'static str),
+    /// A start value is forbidden (`initial="calculated"`, calculated parameters).
+    #[error("variable {0} must not have a start value")]
+    UnexpectedStart(&'static str),
+    /// `initial` is given where the standard forbids it (inputs, independent).
+    #[error("variable {0} must not have an initial attribute")]
+    UnexpectedInitial(&'static str),
+    /// A dependency that is not an input of the table.
+    #[error("dependency on value reference {vr}, which is not an input")]
+    UnknownDependency {
+        /// The reference.
+        vr: u32,
+    },
+    /// Continuous variability on a non-Real variable.
+    #[error("variable {0}: only Real variables can be continuous")]
+    ContinuousNonReal(&'static str),
+}
+
+/// Check `def`: unique value references and names, declared units, start values where required
+/// and only there, `initial` only where allowed, dependencies on inputs only.
+pub fn validate(def: &ModelDefinition) -> Result<(), TableError> {
+    let mut names = HashSet::new();
+    for (k, v) in def.variables.iter().enumerate() {
+        if let Some(first) = def.variables[..k]
+            .iter()
+            .find(|w| w.value_reference == v.value_reference)
+        {
+            return Err(TableError::DuplicateValueReference {
+                vr: v.value_reference,
+                first: first.name,
+                second: v.name,
+            });
+        }
+        if !names.insert(v.name) {
+            return Err(TableError::DuplicateName(v.name));
+        }
+        if let Kind::Real {
+            unit: Some(unit), ..
+        } = v.kind
+        {
+            if !def.units.iter().any(|u| u.name == unit) {
+                return Err(TableError::UndeclaredUnit { name: v.name, unit });
+            }
+        }
+        if v.variability == Variability::Continuous && !matches!(v.kind, Kind::Real { .. }) {
+            return Err(TableError::ContinuousNonReal(v.name));
+        }
+        if matches!(v.causality, Causality::Input | Causality::Independent) && v.initial.is_some() {
+            return Err(TableError::UnexpectedInitial(v.name));
+        }
+        let needs_start = matches!(v.causality, Causality::Input | Causality::Parameter)
+            || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
+        let forbids_start =
+            v.causality == Causality::CalculatedParameter || v.initial == Some(Initial::Calculated);
+        if needs_start && !v.kind.has_start() {
+            return Err(TableError::MissingStart(v.name));
+        }
+        if forbids_start && v.kind.has_start() {
+            return Err(TableError::UnexpectedStart(v.name));
+        }
+        for d in v.dependencies {
+            let ok = def
+                .variable(*d)
+                .is_some_and(|w| w.causality == Causality::Input);
+            if !ok {
+                return Err(TableError::UnknownDependency { vr: *d });
+            }
+        }
+    }
+    Ok(())
+}
