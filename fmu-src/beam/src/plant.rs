@@ -1,0 +1,419 @@
+//! The plant: modal model of the relative deflection and its outputs
+//! (DESIGN section 2; paper eq. 1.1-1.4 in relative coordinates `w = f + r`).
+
+use crate::config::{BeamProperties, Cart, Discretization, PlantConfig};
+use crate::discrete::Discrete;
+use crate::error::BeamError;
+use crate::fd::Fd;
+use crate::fem::Fem;
+use crate::modal;
+use crate::quadrature::gauss_legendre;
+use crate::sensor::Sensor;
+use crate::state::ModalState;
+use nalgebra::{DMatrix, DVector};
+
+/// Basis of the discretization, kept to place sensors anywhere.
+#[derive(Debug, Clone)]
+enum Basis {
+    Fem(Fem),
+    Fd(Fd),
+}
+
+impl Basis {
+    fn weights(&self, x: f64) -> (DVector<f64>, DVector<f64>) {
+        match self {
+            Basis::Fem(f) => f.weights(x),
+            Basis::Fd(f) => f.weights(x),
+        }
+    }
+}
+
+/// Residual norms of the deflection over `(0, L)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Norms {
+    /// `||w||_{H^2(0,L)} = sqrt(int w^2 + w_x^2 + w_xx^2)`.
+    pub w_h2: f64,
+    /// `||w_t||_{L^2(0,L)}`.
+    pub wt_l2: f64,
+}
+
+/// The modal plant. Each retained mode is an oscillator
+/// `eta'' + 2 zeta omega eta' + omega^2 eta = -Gamma f''` (DESIGN section 2);
+/// build once, then step a [`ModalState`] with a [`crate::Stepper`] and read outputs,
+/// none of which allocates.
+#[derive(Debug, Clone)]
+pub struct Plant {
+    pub(crate) config: PlantConfig,
+    length: f64,
+    tip_mass: f64,
+    tip_inertia: f64,
+    total_mass: f64,
+    first_moment: f64,
+    pub(crate) omega: Vec<f64>,
+    pub(crate) gamma: Vec<f64>,
+    pub(crate) fingerprint: u64,
+    ndof: usize,
+    available: usize,
+    basis: Basis,
+    shapes: DMatrix<f64>,
+    static_dof: DVector<f64>,
+    static_force: f64,
+    static_moment: f64,
+    moment: Vec<f64>,
+    quad_x: Vec<f64>,
+    quad_weight: Vec<f64>,
+    quad_rho: Vec<f64>,
+    /// Mode values at the quadrature points, `nq x modes`, and their derivatives.
+    q_phi: DMatrix<f64>,
+    q_phi_x: DMatrix<f64>,
+    q_phi_xx: DMatrix<f64>,
+    q_d: Vec<[f64; 3]>,
+    tip: Sensor,
+}
+
+fn check_profiles(beam: &BeamProperties) -> Result<(), BeamError> {
+    let l = beam.length;
+    if !(l > 0.0 && l.is_finite()) {
+        return Err(BeamError::Length(l));
+    }
+    if !(beam.tip_mass >= 0.0 && beam.tip_mass.is_finite()) {
+        return Err(BeamError::TipMass(beam.tip_mass));
+    }
+    if !(beam.tip_inertia >= 0.0 && beam.tip_inertia.is_finite()) {
+        return Err(BeamError::TipInertia(beam.tip_inertia));
+    }
+    let (gx, _) = gauss_legendre(64);
+    let xs = [0.0, l]
+        .into_iter()
+        .chain(gx.iter().map(|&g| 0.5 * l * (g + 1.0)));
+    for x in xs {
+        let r = (beam.rho)(x);
+        if !(r > 0.0 && r.is_finite()) {
+            return Err(BeamError::Rho { x, value: r });
+        }
+        let e = (beam.ei)(x);
+        if !(e > 0.0 && e.is_finite()) {
+            return Err(BeamError::Ei { x, value: e });
+        }
+    }
+    Ok(())
+}
+
+impl Plant {
+    /// Assemble the discretization, solve the eigenproblem, keep `config.modes`
+    /// mass-normalized modes and precompute every output's coefficients.
+    pub fn build(beam: &BeamProperties, config: &PlantConfig) -> Result<Plant, BeamError> {
+        config.validate()?;
+        check_profiles(beam)?;
+        let (l, m, j) = (beam.length, beam.tip_mass, beam.tip_inertia);
+        let (basis, disc): (Basis, Discrete) = match config.discretization {
+            Discretization::Fem { elements, degree } => {
+                let (f, d) = Fem::assemble(l, elements, degree, m, j, beam.rho, beam.ei);
+                (Basis::Fem(f), d)
+            }
+            Discretization::Fd { intervals } => {
+                let (f, d) = Fd::assemble(l, intervals, m, j, beam.rho, beam.ei);
+                (Basis::Fd(f), d)
+            }
+        };
+        let ndof = disc.ndof();
+        if config.modes > ndof {
+            return Err(BeamError::TooManyModes {
+                requested: config.modes,
+                available: ndof,
+            });
+        }
+        let modes = modal::solve(&disc.mass, &disc.stiffness, config.modes)?;
+        let shapes = modes.shapes;
+        let omega = modes.omega;
+        let gamma: Vec<f64> = shapes.column_iter().map(|c| c.dot(&disc.load)).collect();
+        let static_dof = if config.static_correction {
+            let mut d = modes.chol.solve(&disc.load);
+            for (n, phi) in shapes.column_iter().enumerate() {
+                d -= (gamma[n] / (omega[n] * omega[n])) * phi;
+            }
+            d
+        } else {
+            DVector::zeros(ndof)
+        };
+        let q_phi = &disc.quad_value * &shapes;
+        let q_phi_x = &disc.quad_dx * &shapes;
+        let q_phi_xx = &disc.quad_dxx * &shapes;
+        let dv = &disc.quad_value * &static_dof;
+        let dx = &disc.quad_dx * &static_dof;
+        let dxx = &disc.quad_dxx * &static_dof;
+        let q_d = (0..dv.len()).map(|q| [dv[q], dx[q], dxx[q]]).collect();
+        let tip = Sensor::new(0.0, basis.weights(0.0), &shapes, &static_dof);
+        let mut total_mass = m;
+        let mut first_moment = m * l;
+        for q in 0..disc.quad_x.len() {
+            let wr = disc.quad_weight[q] * disc.quad_rho[q];
+            total_mass += wr;
+            first_moment += wr * (l - disc.quad_x[q]);
+        }
+        // EI w_xx(L) = J w_xtt(0) - m L w_tt(0) - int (L - s) rho w_tt ds (moment balance).
+        let moment_of = |v: &dyn Fn(usize) -> f64, v0: f64, vx0: f64| {
+            let mut s = j * vx0 - m * l * v0;
+            for q in 0..disc.quad_x.len() {
+                s -= disc.quad_weight[q] * disc.quad_rho[q] * (l - disc.quad_x[q]) * v(q);
+            }
+            s
+        };
+        let moment = (0..config.modes)
+            .map(|n| moment_of(&|q| q_phi[(q, n)], tip.w[n], tip.w_x[n]))
+            .collect();
+        let static_moment = moment_of(&|q| dv[q], tip.d_w, tip.d_wx);
+        let static_force = disc.load.dot(&static_dof);
+        let mut fingerprint: u64 = 0xcbf2_9ce4_8422_2325;
+        for v in omega.iter().chain(&gamma).chain([&config.damping]) {
+            fingerprint = (fingerprint ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3);
+        }
+        Ok(Plant {
+            config: *config,
+            length: l,
+            tip_mass: m,
+            tip_inertia: j,
+            total_mass,
+            first_moment,
+            omega,
+            gamma,
+            fingerprint,
+            ndof,
+            available: modes.available,
+            basis,
+            shapes,
+            static_dof,
+            static_force,
+            static_moment,
+            moment,
+            quad_x: disc.quad_x,
+            quad_weight: disc.quad_weight,
+            quad_rho: disc.quad_rho,
+            q_phi,
+            q_phi_x,
+            q_phi_xx,
+            q_d,
+            tip,
+        })
+    }
+
+    /// The configuration it was built with.
+    pub fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+
+    /// Retained modes.
+    pub fn modes(&self) -> usize {
+        self.omega.len()
+    }
+
+    /// Degrees of freedom of the discretization.
+    pub fn dofs(&self) -> usize {
+        self.ndof
+    }
+
+    /// Finite-frequency modes the discretization has (at most [`Self::dofs`]).
+    pub fn available_modes(&self) -> usize {
+        self.available
+    }
+
+    /// Natural frequencies `omega_n` of the clamped beam, ascending, rad/s.
+    pub fn omegas(&self) -> &[f64] {
+        &self.omega
+    }
+
+    /// Participation factors `Gamma_n = int rho phi_n + m phi_n(0)`, sqrt(kg).
+    pub fn participation(&self) -> &[f64] {
+        &self.gamma
+    }
+
+    /// Modal damping ratio.
+    pub fn damping(&self) -> f64 {
+        self.config.damping
+    }
+
+    /// Beam length, m.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// `int rho + m`, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.total_mass
+    }
+
+    /// `m L + int (L - x) rho`, the first moment of mass about the clamp, kg m.
+    pub fn first_moment(&self) -> f64 {
+        self.first_moment
+    }
+
+    /// A sensor at `x` in `[0, L]`: `w`, `w_x`, `w_t` there in O(modes).
+    pub fn sensor(&self, x: f64) -> Result<Sensor, BeamError> {
+        if !(0.0..=self.length).contains(&x) {
+            return Err(BeamError::SensorPosition {
+                x,
+                length: self.length,
+            });
+        }
+        Ok(Sensor::new(
+            x,
+            self.basis.weights(x),
+            &self.shapes,
+            &self.static_dof,
+        ))
+    }
+
+    /// The tip sensor (`x = 0`).
+    pub fn tip(&self) -> &Sensor {
+        &self.tip
+    }
+
+    /// Tip position `w(0, t)`, m.
+    pub fn tip_position(&self, state: &ModalState, cart: &Cart) -> f64 {
+        self.tip.w(state, cart)
+    }
+
+    /// Tip velocity `w_t(0, t)`, m/s.
+    pub fn tip_velocity(&self, state: &ModalState, cart: &Cart) -> f64 {
+        self.tip.w_t(state, cart)
+    }
+
+    /// Tip rotation `w_x(0, t)`, rad.
+    pub fn tip_rotation(&self, state: &ModalState, cart: &Cart) -> f64 {
+        self.tip.w_x(state, cart)
+    }
+
+    /// Modal acceleration `eta_n'' = -Gamma_n f'' - 2 zeta omega_n eta_n' - omega_n^2 eta_n`.
+    #[inline]
+    fn eta_ddot(&self, n: usize, state: &ModalState, accel: f64) -> f64 {
+        let w = self.omega[n];
+        -self.gamma[n] * accel
+            - 2.0 * self.config.damping * w * state.eta_dot[n]
+            - w * w * state.eta[n]
+    }
+
+    /// Force the cart exerts on the beam, positive along `+w`, N:
+    /// `F = (int rho + m) f'' + sum Gamma_n eta_n''` (minus `b^T d f''''` with
+    /// the static correction), the rate of change of the beam's momentum.
+    pub fn base_force(&self, state: &ModalState, cart: &Cart) -> f64 {
+        let mut f = self.total_mass * cart.acceleration - self.static_force * cart.snap;
+        for n in 0..self.modes() {
+            f += self.gamma[n] * self.eta_ddot(n, state, cart.acceleration);
+        }
+        f
+    }
+
+    /// Bending moment `EI w_xx` at the clamp, N m, from the balance of the
+    /// inertial forces about the clamp (eq. 1.1-1.3 integrated twice):
+    /// `EI w_xx(L) = J w_xtt(0) - m L w_tt(0) - int_0^L (L - s) rho w_tt ds`.
+    pub fn base_moment(&self, state: &ModalState, cart: &Cart) -> f64 {
+        let mut s = -self.first_moment * cart.acceleration - self.static_moment * cart.snap;
+        for n in 0..self.modes() {
+            s += self.moment[n] * self.eta_ddot(n, state, cart.acceleration);
+        }
+        s
+    }
+
+    /// Vibration energy of the relative motion `1/2 sum (eta'^2 + omega^2 eta^2)`, J.
+    pub fn vibration_energy(&self, state: &ModalState) -> f64 {
+        let mut e = 0.0;
+        for n in 0..self.modes() {
+            let w = self.omega[n];
+            e += state.eta_dot[n] * state.eta_dot[n] + w * w * state.eta[n] * state.eta[n];
+        }
+        0.5 * e
+    }
+
+    /// `||w||_H2` and `||w_t||_L2` over `(0, L)` of the full deflection `w = f + r`,
+    /// by the discretization's own quadrature (Gauss per element for `fem`,
+    /// trapezoid with difference quotients for `fd`).
+    pub fn norms(&self, state: &ModalState, cart: &Cart) -> Norms {
+        let (mut h2, mut l2) = (0.0, 0.0);
+        let a = cart.acceleration;
+        for q in 0..self.quad_x.len() {
+            let d = self.q_d[q];
+            let (mut r, mut rx, mut rxx) = (-d[0] * a, -d[1] * a, -d[2] * a);
+            let mut rt = -d[0] * cart.jerk;
+            for n in 0..self.modes() {
+                r += self.q_phi[(q, n)] * state.eta[n];
+                rx += self.q_phi_x[(q, n)] * state.eta[n];
+                rxx += self.q_phi_xx[(q, n)] * state.eta[n];
+                rt += self.q_phi[(q, n)] * state.eta_dot[n];
+            }
+            let w = cart.position + r;
+            let wt = cart.velocity + rt;
+            h2 += self.quad_weight[q] * (w * w + rx * rx + rxx * rxx);
+            l2 += self.quad_weight[q] * wt * wt;
+        }
+        Norms {
+            w_h2: h2.sqrt(),
+            wt_l2: l2.sqrt(),
+        }
+    }
+
+    /// Total momentum `int rho w_t + m w_t(0)` by the plant's quadrature of the
+    /// velocity field, kg m/s (independent of the participation factors).
+    pub fn momentum(&self, state: &ModalState, cart: &Cart) -> f64 {
+        let mut p = self.tip_mass * self.tip.w_t(state, cart);
+        for q in 0..self.quad_x.len() {
+            let mut rt = -self.q_d[q][0] * cart.jerk;
+            for n in 0..self.modes() {
+                rt += self.q_phi[(q, n)] * state.eta_dot[n];
+            }
+            p += self.quad_weight[q] * self.quad_rho[q] * (cart.velocity + rt);
+        }
+        p
+    }
+
+    /// Initial state from a planned deflection (paper Example 2).
+    ///
+    /// `planned(x) = [w, w_x, w_t, w_xt]` at `x`; with the cart at `cart_pos`
+    /// moving at `cart_vel`, the relative fields `r = w - f`, `r_t = w_t - f'`
+    /// are projected onto the mass-normalized modes in the continuous mass
+    /// inner product `int rho phi_n r + m phi_n(0) r(0) + J phi_n'(0) r_x(0)`
+    /// by the plant's quadrature. (The static-correction shape is mass-orthogonal
+    /// to the retained modes, so it does not enter.)
+    pub fn initial_state(
+        &self,
+        time: f64,
+        planned: &dyn Fn(f64) -> [f64; 4],
+        cart_pos: f64,
+        cart_vel: f64,
+    ) -> ModalState {
+        let nm = self.modes();
+        let mut st = ModalState::rest(time, nm);
+        let p0 = planned(0.0);
+        for n in 0..nm {
+            st.eta[n] = self.tip_mass * self.tip.w[n] * (p0[0] - cart_pos)
+                + self.tip_inertia * self.tip.w_x[n] * p0[1];
+            st.eta_dot[n] = self.tip_mass * self.tip.w[n] * (p0[2] - cart_vel)
+                + self.tip_inertia * self.tip.w_x[n] * p0[3];
+        }
+        for q in 0..self.quad_x.len() {
+            let p = planned(self.quad_x[q]);
+            let wr = self.quad_weight[q] * self.quad_rho[q];
+            let (r, rt) = (p[0] - cart_pos, p[2] - cart_vel);
+            for n in 0..nm {
+                st.eta[n] += wr * self.q_phi[(q, n)] * r;
+                st.eta_dot[n] += wr * self.q_phi[(q, n)] * rt;
+            }
+        }
+        st
+    }
+
+    /// A state at rest relative to the cart.
+    pub fn rest_state(&self, time: f64) -> ModalState {
+        ModalState::rest(time, self.modes())
+    }
+
+    pub(crate) fn check_state(&self, state: &ModalState) -> Result<(), BeamError> {
+        let expected = self.modes();
+        if state.eta.len() != expected || state.eta_dot.len() != expected {
+            return Err(BeamError::StateModes {
+                expected,
+                found: state.eta.len().min(state.eta_dot.len()),
+            });
+        }
+        Ok(())
+    }
+}
