@@ -8,6 +8,7 @@ use fmi2::{
 };
 use model_description::{validate, ModelDescription, TableError};
 
+#[allow(clippy::too_many_arguments)]
 const fn v(
     name: &'static str,
     value_reference: u32,
