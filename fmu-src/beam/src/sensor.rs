@@ -47,6 +47,17 @@ impl Sensor {
         s - self.d_wx * cart.acceleration
     }
 
+    /// Slope rate `w_xt(x) = sum phi_n' eta_n' - d'(x) f'''`, rad/s.
+    pub fn w_xt(&self, state: &ModalState, cart: &Cart) -> f64 {
+        let s: f64 = self
+            .w_x
+            .iter()
+            .zip(&state.eta_dot)
+            .map(|(p, e)| p * e)
+            .sum();
+        s - self.d_wx * cart.jerk
+    }
+
     /// Velocity `w_t(x) = f' + sum phi_n eta_n' - d(x) f'''`, m/s.
     pub fn w_t(&self, state: &ModalState, cart: &Cart) -> f64 {
         let s: f64 = self.w.iter().zip(&state.eta_dot).map(|(p, e)| p * e).sum();
