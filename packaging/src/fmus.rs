@@ -1,0 +1,41 @@
+//! The FMUs this tool packages, as data: one entry per model.
+
+use fmi2::ModelDefinition;
+
+/// Which cargo target holds the cdylib.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BuildTarget {
+    /// `cargo build -p <package> --lib`; the file is `lib<lib_name>.so`.
+    Lib {
+        /// The `[lib] name` of the crate.
+        lib_name: &'static str,
+    },
+    /// `cargo build -p <package> --example <name>`; the file is `examples/lib<name>.so`.
+    Example {
+        /// The example name.
+        name: &'static str,
+    },
+}
+
+/// One FMU: the crate that builds it and its static definition.
+#[derive(Debug, Clone, Copy)]
+pub struct FmuEntry {
+    /// The cargo package name.
+    pub package: &'static str,
+    /// The cdylib target.
+    pub target: BuildTarget,
+    /// The model's definition (variable table and info).
+    pub definition: fn() -> &'static ModelDefinition,
+}
+
+/// The FMUs `cargo run -p packaging --release` writes.
+///
+/// The MovingCantileverBeam entry is added once `moving_beam` exposes its definition.
+pub const FMUS: &[FmuEntry] = &[];
+
+/// The layer's `Decay` reference model (`--example`): the tool's self-test.
+pub const EXAMPLE: FmuEntry = FmuEntry {
+    package: "fmi2",
+    target: BuildTarget::Example { name: "decay" },
+    definition: || &fmi2::demo::DEFINITION,
+};
