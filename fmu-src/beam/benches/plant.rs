@@ -1,0 +1,75 @@
+//! Criterion benchmarks of issue 3: building the default model, one exact step
+//! with 30 modes, and a 3 s planner-like run at 1 ms steps.
+
+use beam::{BeamProperties, Cart, Discretization, Plant, PlantConfig, Stepper};
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+
+fn rho(x: f64) -> f64 {
+    0.11 * (1.0 + 3.0 * x)
+}
+fn ei(x: f64) -> f64 {
+    0.29 * (1.0 + 3.0 * x)
+}
+fn paper() -> BeamProperties<'static> {
+    BeamProperties { length: 0.5, tip_mass: 0.4, tip_inertia: 1.86e-4, rho: &rho, ei: &ei }
+}
+
+fn build(c: &mut Criterion) {
+    let beam = paper();
+    c.bench_function("build default fem", |b| {
+        b.iter(|| Plant::build(black_box(&beam), &PlantConfig::default()).unwrap())
+    });
+    let fd = PlantConfig { discretization: Discretization::PAPER_FD, ..PlantConfig::default() };
+    c.bench_function("build fd 1/600", |b| b.iter(|| Plant::build(black_box(&beam), &fd).unwrap()));
+}
+
+fn step(c: &mut Criterion) {
+    let cfg = PlantConfig {
+        discretization: Discretization::Fem { elements: 1, degree: 40 },
+        modes: 30,
+        ..PlantConfig::default()
+    };
+    let p = Plant::build(&paper(), &cfg).unwrap();
+    let mut st = Stepper::new(&p);
+    let mut s = p.rest_state(0.0);
+    c.bench_function("step_linear 30 modes", |b| {
+        b.iter(|| p.step_linear(&mut st, &mut s, black_box(1e-3), black_box(0.5), 0.1).unwrap())
+    });
+    let pd = Plant::build(&paper(), &PlantConfig { damping: 0.01, ..cfg }).unwrap();
+    let mut st = Stepper::new(&pd);
+    let mut s = pd.rest_state(0.0);
+    c.bench_function("step_linear 30 modes damped", |b| {
+        b.iter(|| pd.step_linear(&mut st, &mut s, black_box(1e-3), black_box(0.5), 0.1).unwrap())
+    });
+}
+
+/// 3 s at 1 ms steps of a smooth acceleration (a trigonometric stand-in for the
+/// planner: its evaluation cost is not included here), reading the tip and the
+/// 11 shape points every step as the FMU does.
+fn run(c: &mut Criterion) {
+    let p = Plant::build(&paper(), &PlantConfig::default()).unwrap();
+    let shape: Vec<_> = (0..=10).map(|i| p.sensor(0.05 * i as f64).unwrap()).collect();
+    c.bench_function("3 s at 1 ms, smooth stand-in", |b| {
+        b.iter(|| {
+            let mut st = Stepper::new(&p);
+            let mut s = p.rest_state(0.0);
+            let mut acc = |t: f64, out: &mut [f64]| {
+                let (sn, cs) = (2.0 * t).sin_cos();
+                out.copy_from_slice(&[sn, 2.0 * cs, -4.0 * sn, -8.0 * cs]);
+            };
+            let mut sum = 0.0;
+            for _ in 0..3000 {
+                p.step_smooth(&mut st, &mut s, 1e-3, &mut acc).unwrap();
+                let cart = Cart { acceleration: (2.0 * s.time).sin(), ..Cart::default() };
+                sum += p.tip_position(&s, &cart);
+                for sen in &shape {
+                    sum += sen.w(&s, &cart);
+                }
+            }
+            sum
+        })
+    });
+}
+
+criterion_group!(benches, build, step, run);
+criterion_main!(benches);
