@@ -1,1 +1,31 @@
+//! Flatness-based motion planner for a moving non-uniform cantilever beam with a tip mass
+//! (the generating-functions method of `paper/moving-cantilever-beam.tex`, Sections 3, 4, 6).
+//!
+//! - [`expr`]: user expressions of one variable, evaluated on `f64` and on jets.
+//! - [`jet`]: truncated Taylor arithmetic (exact derivatives, no finite differences).
+//! - [`profile`]: the beam data and its validation.
+//! - [`genfun`]: the generating functions `g_k`, `h_k` and the series coefficients.
+//! - [`bump`]: the Gevrey bump `psi` and its derivatives.
+//! - [`plan`]: the planned input `f^N`, tip motion and deflection `w(x, t)` at any time.
+//! - [`eigen`]: natural frequencies of the clamped beam from the series characteristic equation.
 #![forbid(unsafe_code)]
+
+pub mod bump;
+mod cheb;
+pub mod eigen;
+pub mod error;
+pub mod expr;
+pub mod genfun;
+pub mod jet;
+pub mod plan;
+pub mod profile;
+pub mod real;
+
+pub use bump::GevreyBump;
+pub use eigen::natural_frequencies;
+pub use error::PlanError;
+pub use expr::{Expr, ExprError};
+pub use genfun::GeneratingFunctions;
+pub use jet::Jet;
+pub use plan::{PlanSample, PlannedState, Planner, PlannerConfig};
+pub use profile::BeamProfile;

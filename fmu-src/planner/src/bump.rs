@@ -1,0 +1,310 @@
+//! The Gevrey bump `psi` of the paper (eq. 4.6, 4.7):
+//!
+//! ```text
+//! psi_0(t) = exp(-[(1 - t/T) t/T]^(-1/(s-1)))   on (0, T),  0 at t = 0 and t = T,
+//! psi(t)   = 1 - int_0^t psi_0 / I,   I = int_0^T psi_0,
+//! ```
+//!
+//! so `psi(0) = 1`, `psi(T) = 0`, every derivative vanishes at both ends, `psi` is Gevrey of
+//! order `s`, and `psi(T - t) = 1 - psi(t)`. Outside `[0, T]` it is continued by `1` and `0`.
+//!
+//! Numerics:
+//! - `psi_0` is written relative to its maximum at `T/2`:
+//!   `psi_0 = exp(g_mid) e(t)` with `g_mid = -4^p`, `p = 1/(s-1)`, and
+//!   `e(t) = exp(-4^p expm1(-p ln_1p(-d^2)))`, `d = 2t/T - 1` (no cancellation near `T/2`).
+//! - `I_e = int_0^T e` by adaptive Gauss-Legendre (20 points, a panel is split until it agrees
+//!   with its two halves to 1e-15 relative or 1e-19 of the total); the accepted panels on `[0, T/2]` and their
+//!   cumulative integrals are kept, so `psi(t)` is one 20-point rule from the panel start, and
+//!   `psi(t) = F(T - t)/I` for `t > T/2` (no cancellation in the small values near `T`).
+//! - The jet of `psi_0` at `t` is computed in a scaled time `t + h sigma` with `h` small enough
+//!   that the exponent's Taylor coefficients stay `O(1)`, then unscaled as
+//!   `exp(ln psi_0(t) - ln I + ln |E_k| - k ln h)`, so near the ends every derivative is finite
+//!   and correct (it underflows to 0 only when its true value does).
+
+use crate::error::PlanError;
+use crate::jet::Jet;
+
+/// Smallest supported Gevrey order: below it `psi_0` is a spike of width below `1e-7 T` around
+/// `T/2` and `psi` a numerical step.
+pub const MIN_GEVREY_ORDER: f64 = 1.05;
+
+const GL_POINTS: usize = 20;
+
+/// Gauss-Legendre nodes and weights on `[-1, 1]` (Newton on `P_n`, Golub-Welsch-free).
+fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    for i in 0..n {
+        let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 0.0;
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, z);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+            let dz = p1 / dp;
+            z -= dz;
+            if dz.abs() < 1e-16 {
+                break;
+            }
+        }
+        x[i] = z;
+        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+    (x, w)
+}
+
+/// The bump of order `s` on `[0, T]`.
+#[derive(Debug, Clone)]
+pub struct GevreyBump {
+    s: f64,
+    duration: f64,
+    p: f64,
+    four_p: f64,
+    /// `ln I_e`, `I = exp(g_mid) I_e`.
+    ln_ie: f64,
+    ie: f64,
+    /// Panel starts on `[0, T/2]` (sorted, `panel[0] = 0`) and `int_0^{start} e`.
+    starts: Vec<f64>,
+    cumulative: Vec<f64>,
+    nodes: Vec<f64>,
+    weights: Vec<f64>,
+}
+
+impl GevreyBump {
+    /// The bump for Gevrey order `s in [MIN_GEVREY_ORDER, 2)` and duration `T > 0` (seconds).
+    pub fn new(s: f64, duration: f64) -> Result<GevreyBump, PlanError> {
+        if !(s.is_finite() && (MIN_GEVREY_ORDER..2.0).contains(&s)) {
+            return Err(PlanError::BadGevreyOrder {
+                s,
+                min: MIN_GEVREY_ORDER,
+            });
+        }
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(PlanError::BadDuration { duration });
+        }
+        let (nodes, weights) = gauss_legendre(GL_POINTS);
+        let p = 1.0 / (s - 1.0);
+        let mut b = GevreyBump {
+            s,
+            duration,
+            p,
+            four_p: 4f64.powf(p),
+            ln_ie: 0.0,
+            ie: 0.0,
+            starts: Vec::new(),
+            cumulative: Vec::new(),
+            nodes,
+            weights,
+        };
+        let half = 0.5 * duration;
+        let mut panels: Vec<(f64, f64, f64)> = Vec::new();
+        let n0 = 16;
+        let rough: f64 = (0..n0)
+            .map(|i| {
+                b.rule(
+                    half * i as f64 / n0 as f64,
+                    half * (i + 1) as f64 / n0 as f64,
+                )
+            })
+            .sum();
+        // Panels agree with their halves to 1e-15 relative, or to 1e-19 of the half integral
+        // (where e is negligible against psi's values of order 1).
+        let floor = 1e-19 * rough;
+        for i in 0..n0 {
+            let a = half * i as f64 / n0 as f64;
+            let c = half * (i + 1) as f64 / n0 as f64;
+            b.adapt(a, c, b.rule(a, c), floor, 0, &mut panels)
+                .ok_or(PlanError::BumpQuadrature { s, duration })?;
+        }
+        panels.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut acc = 0.0;
+        for (a, _, v) in &panels {
+            b.starts.push(*a);
+            b.cumulative.push(acc);
+            acc += v;
+        }
+        b.starts.push(half);
+        b.cumulative.push(acc);
+        b.ie = 2.0 * acc;
+        b.ln_ie = b.ie.ln();
+        if !(b.ie.is_finite() && b.ie > 0.0) {
+            return Err(PlanError::BumpQuadrature { s, duration });
+        }
+        Ok(b)
+    }
+
+    fn adapt(
+        &self,
+        a: f64,
+        c: f64,
+        whole: f64,
+        floor: f64,
+        depth: usize,
+        out: &mut Vec<(f64, f64, f64)>,
+    ) -> Option<()> {
+        let m = 0.5 * (a + c);
+        let left = self.rule(a, m);
+        let right = self.rule(m, c);
+        let halves = left + right;
+        if (halves - whole).abs() <= 1e-15 * halves.abs() + floor {
+            out.push((a, c, halves));
+            return Some(());
+        }
+        if depth > 40 {
+            return None;
+        }
+        self.adapt(a, m, left, floor, depth + 1, out)?;
+        self.adapt(m, c, right, floor, depth + 1, out)
+    }
+
+    /// 20-point Gauss-Legendre of `e` on `[a, c]`.
+    fn rule(&self, a: f64, c: f64) -> f64 {
+        let h = 0.5 * (c - a);
+        let m = 0.5 * (c + a);
+        let mut s = 0.0;
+        for (x, w) in self.nodes.iter().zip(&self.weights) {
+            s += w * self.scaled_psi0(m + h * x);
+        }
+        s * h
+    }
+
+    /// `g(t) - g_mid = ln psi_0(t) + 4^p <= 0` on `(0, T)`, without cancellation near `T/2`.
+    fn log_relative(&self, t: f64) -> f64 {
+        let d = 2.0 * t / self.duration - 1.0;
+        -self.four_p * (-self.p * (-d * d).ln_1p()).exp_m1()
+    }
+
+    /// `psi_0(t) / exp(g_mid)` (0 outside `(0, T)`).
+    pub fn scaled_psi0(&self, t: f64) -> f64 {
+        if t <= 0.0 || t >= self.duration {
+            return 0.0;
+        }
+        self.log_relative(t).exp()
+    }
+
+    /// Gevrey order `s`.
+    pub fn order(&self) -> f64 {
+        self.s
+    }
+
+    /// Duration `T` in seconds.
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// `ln I`, `I = int_0^T psi_0` (I itself underflows for `s` near 1).
+    pub fn ln_normalizing_integral(&self) -> f64 {
+        self.ln_ie - self.four_p
+    }
+
+    /// `I = int_0^T psi_0` (may underflow to 0 for `s` near 1; see
+    /// [`Self::ln_normalizing_integral`]).
+    pub fn normalizing_integral(&self) -> f64 {
+        self.ln_normalizing_integral().exp()
+    }
+
+    /// `int_0^t e` for `t` in `[0, T/2]`.
+    fn cumulative(&self, t: f64) -> f64 {
+        let i = match self.starts.binary_search_by(|v| v.total_cmp(&t)) {
+            Ok(i) => return self.cumulative[i],
+            Err(i) => i - 1,
+        };
+        self.cumulative[i] + self.rule(self.starts[i], t)
+    }
+
+    /// `psi(t)` for any real `t` (1 before 0, 0 after `T`).
+    pub fn value(&self, t: f64) -> f64 {
+        let half = 0.5 * self.duration;
+        if t <= 0.0 {
+            1.0
+        } else if t >= self.duration {
+            0.0
+        } else if t <= half {
+            1.0 - self.cumulative(t) / self.ie
+        } else {
+            self.cumulative(self.duration - t) / self.ie
+        }
+    }
+
+    /// The jet of `psi` at `t` to the given order (any real `t`; constant outside `(0, T)`).
+    pub fn jet(&self, t: f64, order: usize) -> Jet {
+        let order = order.min(crate::jet::MAX_ORDER);
+        let mut out = Jet::constant(self.value(t), order);
+        if t <= 0.0 || t >= self.duration || order == 0 {
+            return out;
+        }
+        let q = self.psi0_over_integral_jet(t, order - 1);
+        for k in 0..order {
+            out.set_coeff(k + 1, -q.coeff(k) / (k + 1) as f64);
+        }
+        out
+    }
+
+    /// The jet of `psi_0 / I = -psi'` at `t` in `(0, T)` (see the module documentation).
+    pub fn psi0_over_integral_jet(&self, t: f64, order: usize) -> Jet {
+        let big_t = self.duration;
+        let tau0 = t / big_t;
+        let tau1 = (big_t - t) / big_t;
+        let u0 = tau0 * tau1;
+        let g0_abs = u0.powf(-self.p);
+        let dist = t.min(big_t - t);
+        let h = dist / (2.0 + 2.0 * self.p * g0_abs);
+        let r = h / big_t;
+        let mut u = Jet::constant(u0, order);
+        u.set_coeff(1, r * (tau1 - tau0));
+        u.set_coeff(2, -r * r);
+        let v = u.powf(-self.p);
+        let mut g = -v;
+        g.set_coeff(0, 0.0);
+        let e = g.exp();
+        // ln(psi_0(t)/I) = (g(t) - g_mid) - ln I_e.
+        let ln_scale = self.log_relative(t) - self.ln_ie;
+        let ln_hinv = -h.ln();
+        let mut out = Jet::constant(0.0, order);
+        let scale = ln_scale.exp();
+        if scale > 1e-280 && (order as f64) * ln_hinv < 600.0 {
+            let hinv = 1.0 / h;
+            let mut f = scale;
+            for k in 0..=order {
+                out.set_coeff(k, f * e.coeff(k));
+                f *= hinv;
+            }
+        } else {
+            for k in 0..=order {
+                let ek = e.coeff(k);
+                if ek != 0.0 {
+                    let mag = (ln_scale + ek.abs().ln() + k as f64 * ln_hinv).exp();
+                    out.set_coeff(k, mag.copysign(ek));
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials() {
+        let (x, w) = gauss_legendre(20);
+        let s: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(38)).sum();
+        assert!((s - 2.0 / 39.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bump_limits_and_symmetry() {
+        let b = GevreyBump::new(1.5, 3.0).unwrap();
+        assert_eq!(b.value(0.0), 1.0);
+        assert_eq!(b.value(3.0), 0.0);
+        assert!((b.value(1.5) - 0.5).abs() < 1e-15);
+        for t in [0.1, 0.7, 1.2, 1.49] {
+            assert!((b.value(t) + b.value(3.0 - t) - 1.0).abs() < 1e-15);
+        }
+    }
+}

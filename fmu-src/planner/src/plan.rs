@@ -1,0 +1,324 @@
+//! The motion planner (paper Sec. 4 and 6; DESIGN section 3).
+//!
+//! Flat output, for every real `t` (with `tau = t - t0`):
+//!
+//! ```text
+//! y(t) = y0(tau) psi(tau) + yT(tau - T) (1 - psi(tau))
+//! ```
+//!
+//! so `y = y0(tau)` before `t0` and `y = yT(tau - T)` after `t0 + T`. The paper (eq. 4.8) writes
+//! `yT(T - t)`, which reverses the final velocities for a non-constant `yT`; with
+//! `yT(t - t0 - T)` the state at `t0 + T` is exactly the state of the trajectory `yT` at its
+//! time 0. Everything else is the truncated series (`N` terms, `a_k = g_{k,x}(L)`,
+//! `b_k = h_{k,x}(L)`):
+//!
+//! ```text
+//! f^N(t)   = sum_{l<=N} c_l y^(2l)(t),  c_l = sum_{j+k=l} [g_k(L) b_j - h_k(L) a_j]
+//! w^N(x,t) = sum_{l<=N} d_l(x) y^(2l)(t),  d_l = sum_{j+k=l} [g_k b_j - h_k a_j]
+//! y1 = w(0,t) = sum_{l<=N} b_l y^(2l),  y2 = w_x(0,t) = -sum_{l<=N} a_l y^(2l)
+//! ```
+//!
+//! `d_{l,x}(L) = sum_{j+k=l} [a_k b_j - b_k a_j] = 0`, so `w^N_x(L, t) = 0` (eq. 3.15) for every
+//! `N`; the PDE residual of `w^N` is `rho d_N y^(2N+2)`. All time derivatives come from jets.
+
+use crate::bump::GevreyBump;
+use crate::error::PlanError;
+use crate::expr::Expr;
+use crate::genfun::GeneratingFunctions;
+use crate::jet::{Jet, CAPACITY, MAX_ORDER};
+use crate::profile::BeamProfile;
+
+/// Largest supported number of series terms `N`.
+pub const MAX_TERMS: usize = 40;
+
+/// Number of points per trajectory at which [`Planner::new`] checks that `y0`, `yT` and their
+/// derivatives are finite.
+pub const TRAJECTORY_CHECK_POINTS: usize = 65;
+
+/// What the planner needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerConfig {
+    /// The beam.
+    pub profile: BeamProfile,
+    /// Flat output before the move, a function of `t` (evaluated at `t - t0`).
+    pub y0: Expr,
+    /// Flat output after the move, a function of `t` (evaluated at `t - t0 - T`).
+    pub yt: Expr,
+    /// Start of the move, s.
+    pub t0: f64,
+    /// Duration `T` of the move, s (> 0).
+    pub duration: f64,
+    /// Gevrey order `s` of the bump, in `[MIN_GEVREY_ORDER, 2)`.
+    pub s: f64,
+    /// Series terms `N`, `0 ..= MAX_TERMS` (default 10).
+    pub n_terms: usize,
+}
+
+impl PlannerConfig {
+    /// The paper's Example 1: its beam, `y0 = 0.3`, `yT = 0`, `t0 = 0`, `T = 3`, `s = 1.5`,
+    /// `N = 10`.
+    pub fn paper_example1() -> PlannerConfig {
+        PlannerConfig {
+            profile: BeamProfile::paper(),
+            y0: Expr::parse("0.3", "t").expect("constant"),
+            yt: Expr::parse("0", "t").expect("constant"),
+            t0: 0.0,
+            duration: 3.0,
+            s: 1.5,
+            n_terms: 10,
+        }
+    }
+}
+
+/// The planned input and tip motion at one time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanSample {
+    /// Cart position `f^N(t)`, m.
+    pub f: f64,
+    /// Cart velocity, m/s.
+    pub df: f64,
+    /// Cart acceleration, m/s^2.
+    pub ddf: f64,
+    /// Planned tip position `y1 = w(0, t)`, m.
+    pub tip_position: f64,
+    /// Planned tip rotation `y2 = w_x(0, t)`, rad.
+    pub tip_rotation: f64,
+}
+
+/// The planned deflection at one point and time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannedState {
+    /// `w(x, t)`, m.
+    pub w: f64,
+    /// `w_x(x, t)`, rad.
+    pub w_x: f64,
+    /// `w_t(x, t)`, m/s.
+    pub w_t: f64,
+    /// `w_xt(x, t)`, rad/s.
+    pub w_xt: f64,
+}
+
+/// The planner: generating functions, bump and series coefficients, ready to evaluate.
+#[derive(Debug, Clone)]
+pub struct Planner {
+    config: PlannerConfig,
+    gf: GeneratingFunctions,
+    bump: GevreyBump,
+    c: Vec<f64>,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    factorial: [f64; CAPACITY],
+}
+
+impl Planner {
+    /// Validates the configuration and precomputes everything (`O(N)` generating functions).
+    pub fn new(config: &PlannerConfig) -> Result<Planner, PlanError> {
+        if config.n_terms > MAX_TERMS {
+            return Err(PlanError::BadTermCount {
+                n_terms: config.n_terms,
+                max: MAX_TERMS,
+            });
+        }
+        if !config.t0.is_finite() {
+            return Err(PlanError::BadStartTime { t0: config.t0 });
+        }
+        let bump = GevreyBump::new(config.s, config.duration)?;
+        let gf = GeneratingFunctions::new(&config.profile, config.n_terms)?;
+        let mut factorial = [1.0; CAPACITY];
+        for k in 1..CAPACITY {
+            factorial[k] = factorial[k - 1] * k as f64;
+        }
+        let planner = Planner {
+            c: gf.input_coefficients().to_vec(),
+            a: gf.l1_coefficients(),
+            b: gf.l2_coefficients(),
+            config: config.clone(),
+            gf,
+            bump,
+            factorial,
+        };
+        planner.check_trajectories()?;
+        Ok(planner)
+    }
+
+    fn check_trajectories(&self) -> Result<(), PlanError> {
+        let order = self.jet_order(2);
+        let big_t = self.config.duration;
+        for i in 0..TRAJECTORY_CHECK_POINTS {
+            let tau = big_t * i as f64 / (TRAJECTORY_CHECK_POINTS - 1) as f64;
+            for (what, e, t) in [
+                ("y0", &self.config.y0, tau),
+                ("yT", &self.config.yt, tau - big_t),
+            ] {
+                if !e.eval_jet(&Jet::variable(t, order)).is_finite() {
+                    return Err(PlanError::BadTrajectory {
+                        what,
+                        t,
+                        source_text: e.source().to_string(),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn jet_order(&self, extra: usize) -> usize {
+        (2 * self.config.n_terms + extra).min(MAX_ORDER)
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PlannerConfig {
+        &self.config
+    }
+
+    /// The generating functions (`k <= N`).
+    pub fn generating_functions(&self) -> &GeneratingFunctions {
+        &self.gf
+    }
+
+    /// The bump `psi`.
+    pub fn bump(&self) -> &GevreyBump {
+        &self.bump
+    }
+
+    /// `c_0 ..= c_N` of `f^N = sum c_l y^(2l)`.
+    pub fn input_coefficients(&self) -> &[f64] {
+        &self.c
+    }
+
+    /// `g_{k,x}(L)`, `k <= N` (operator `L1`).
+    pub fn l1_coefficients(&self) -> &[f64] {
+        &self.a
+    }
+
+    /// `h_{k,x}(L)`, `k <= N` (operator `L2`).
+    pub fn l2_coefficients(&self) -> &[f64] {
+        &self.b
+    }
+
+    /// Highest derivative of `f^N` that [`Self::input_derivatives`] provides: `MAX_ORDER - 2N`.
+    pub fn max_derivative_order(&self) -> usize {
+        MAX_ORDER - 2 * self.config.n_terms
+    }
+
+    /// The jet of the flat output `y` at any real `t` (see the module documentation).
+    pub fn flat_output_jet(&self, t: f64, order: usize) -> Jet {
+        let tau = t - self.config.t0;
+        let big_t = self.config.duration;
+        if tau <= 0.0 {
+            return self.config.y0.eval_jet(&Jet::variable(tau, order));
+        }
+        if tau >= big_t {
+            return self.config.yt.eval_jet(&Jet::variable(tau - big_t, order));
+        }
+        let psi = self.bump.jet(tau, order);
+        let y0 = self.config.y0.eval_jet(&Jet::variable(tau, order));
+        let yt = self.config.yt.eval_jet(&Jet::variable(tau - big_t, order));
+        let one_minus = -psi + 1.0;
+        y0 * psi + yt * one_minus
+    }
+
+    #[inline]
+    fn d(&self, y: &Jet, k: usize) -> f64 {
+        y.coeff(k) * self.factorial[k]
+    }
+
+    /// `f, f', f''`, the planned tip position and rotation at any real `t`.
+    pub fn sample(&self, t: f64) -> PlanSample {
+        let y = self.flat_output_jet(t, self.jet_order(2));
+        let mut s = PlanSample {
+            f: 0.0,
+            df: 0.0,
+            ddf: 0.0,
+            tip_position: 0.0,
+            tip_rotation: 0.0,
+        };
+        for l in 0..=self.config.n_terms {
+            let (y0, y1, y2) = (
+                self.d(&y, 2 * l),
+                self.d(&y, 2 * l + 1),
+                self.d(&y, 2 * l + 2),
+            );
+            s.f += self.c[l] * y0;
+            s.df += self.c[l] * y1;
+            s.ddf += self.c[l] * y2;
+            s.tip_position += self.b[l] * y0;
+            s.tip_rotation -= self.a[l] * y0;
+        }
+        s
+    }
+
+    /// `f, f', f'', ...` into `out` (up to `out.len() - 1`); returns how many entries are valid:
+    /// `min(out.len(), max_derivative_order() + 1)`; entries above are set to 0. No allocation.
+    pub fn input_derivatives(&self, t: f64, out: &mut [f64]) -> usize {
+        let valid = out.len().min(self.max_derivative_order() + 1);
+        let order = 2 * self.config.n_terms + valid.saturating_sub(1);
+        let y = self.flat_output_jet(t, order);
+        for (n, o) in out.iter_mut().enumerate() {
+            *o = if n < valid {
+                (0..=self.config.n_terms)
+                    .map(|l| self.c[l] * self.d(&y, 2 * l + n))
+                    .sum()
+            } else {
+                0.0
+            };
+        }
+        valid
+    }
+
+    /// `d_l^{(nx)}(x)` for `l <= N`, `nx <= 3`.
+    fn shape_coefficients(&self, x: f64, out: &mut [[f64; 4]; MAX_TERMS + 1]) {
+        let n = self.config.n_terms;
+        let mut g = [[0.0; 4]; MAX_TERMS + 1];
+        let mut h = [[0.0; 4]; MAX_TERMS + 1];
+        for k in 0..=n {
+            g[k] = self.gf.g(k, x);
+            h[k] = self.gf.h(k, x);
+        }
+        for l in 0..=n {
+            let mut d = [0.0; 4];
+            for k in 0..=l {
+                let j = l - k;
+                for i in 0..4 {
+                    d[i] += g[k][i] * self.b[j] - h[k][i] * self.a[j];
+                }
+            }
+            out[l] = d;
+        }
+    }
+
+    /// `d^(nx + nt) w^N / dx^nx dt^nt` at `x` in `[0, L]` (clamped) and any real `t`, for
+    /// `nx <= 3` and `2N + nt <= MAX_ORDER` (0 otherwise).
+    pub fn field(&self, x: f64, t: f64, nx: usize, nt: usize) -> f64 {
+        if nx > 3 || 2 * self.config.n_terms + nt > MAX_ORDER {
+            return 0.0;
+        }
+        let mut d = [[0.0; 4]; MAX_TERMS + 1];
+        self.shape_coefficients(x, &mut d);
+        let y = self.flat_output_jet(t, 2 * self.config.n_terms + nt);
+        (0..=self.config.n_terms)
+            .map(|l| d[l][nx] * self.d(&y, 2 * l + nt))
+            .sum()
+    }
+
+    /// The planned `w, w_x, w_t, w_xt` at `x` in `[0, L]` (clamped) and any real `t`.
+    pub fn state(&self, x: f64, t: f64) -> PlannedState {
+        let mut d = [[0.0; 4]; MAX_TERMS + 1];
+        self.shape_coefficients(x, &mut d);
+        let y = self.flat_output_jet(t, self.jet_order(1));
+        let mut s = PlannedState {
+            w: 0.0,
+            w_x: 0.0,
+            w_t: 0.0,
+            w_xt: 0.0,
+        };
+        for (l, dl) in d.iter().enumerate().take(self.config.n_terms + 1) {
+            let (y0, y1) = (self.d(&y, 2 * l), self.d(&y, 2 * l + 1));
+            s.w += dl[0] * y0;
+            s.w_x += dl[1] * y0;
+            s.w_t += dl[0] * y1;
+            s.w_xt += dl[1] * y1;
+        }
+        s
+    }
+}
