@@ -11,7 +11,13 @@ fn ei(x: f64) -> f64 {
     0.29 * (1.0 + 3.0 * x)
 }
 fn paper() -> BeamProperties<'static> {
-    BeamProperties { length: 0.5, tip_mass: 0.4, tip_inertia: 1.86e-4, rho: &rho, ei: &ei }
+    BeamProperties {
+        length: 0.5,
+        tip_mass: 0.4,
+        tip_inertia: 1.86e-4,
+        rho: &rho,
+        ei: &ei,
+    }
 }
 
 fn build(c: &mut Criterion) {
@@ -19,13 +25,21 @@ fn build(c: &mut Criterion) {
     c.bench_function("build default fem", |b| {
         b.iter(|| Plant::build(black_box(&beam), &PlantConfig::default()).unwrap())
     });
-    let fd = PlantConfig { discretization: Discretization::PAPER_FD, ..PlantConfig::default() };
-    c.bench_function("build fd 1/600", |b| b.iter(|| Plant::build(black_box(&beam), &fd).unwrap()));
+    let fd = PlantConfig {
+        discretization: Discretization::PAPER_FD,
+        ..PlantConfig::default()
+    };
+    c.bench_function("build fd 1/600", |b| {
+        b.iter(|| Plant::build(black_box(&beam), &fd).unwrap())
+    });
 }
 
 fn step(c: &mut Criterion) {
     let cfg = PlantConfig {
-        discretization: Discretization::Fem { elements: 1, degree: 40 },
+        discretization: Discretization::Fem {
+            elements: 1,
+            degree: 40,
+        },
         modes: 30,
         ..PlantConfig::default()
     };
@@ -33,13 +47,26 @@ fn step(c: &mut Criterion) {
     let mut st = Stepper::new(&p);
     let mut s = p.rest_state(0.0);
     c.bench_function("step_linear 30 modes", |b| {
-        b.iter(|| p.step_linear(&mut st, &mut s, black_box(1e-3), black_box(0.5), 0.1).unwrap())
+        b.iter(|| {
+            p.step_linear(&mut st, &mut s, black_box(1e-3), black_box(0.5), 0.1)
+                .unwrap()
+        })
     });
-    let pd = Plant::build(&paper(), &PlantConfig { damping: 0.01, ..cfg }).unwrap();
+    let pd = Plant::build(
+        &paper(),
+        &PlantConfig {
+            damping: 0.01,
+            ..cfg
+        },
+    )
+    .unwrap();
     let mut st = Stepper::new(&pd);
     let mut s = pd.rest_state(0.0);
     c.bench_function("step_linear 30 modes damped", |b| {
-        b.iter(|| pd.step_linear(&mut st, &mut s, black_box(1e-3), black_box(0.5), 0.1).unwrap())
+        b.iter(|| {
+            pd.step_linear(&mut st, &mut s, black_box(1e-3), black_box(0.5), 0.1)
+                .unwrap()
+        })
     });
 }
 
@@ -48,7 +75,9 @@ fn step(c: &mut Criterion) {
 /// 11 shape points every step as the FMU does.
 fn run(c: &mut Criterion) {
     let p = Plant::build(&paper(), &PlantConfig::default()).unwrap();
-    let shape: Vec<_> = (0..=10).map(|i| p.sensor(0.05 * i as f64).unwrap()).collect();
+    let shape: Vec<_> = (0..=10)
+        .map(|i| p.sensor(0.05 * i as f64).unwrap())
+        .collect();
     c.bench_function("3 s at 1 ms, smooth stand-in", |b| {
         b.iter(|| {
             let mut st = Stepper::new(&p);
@@ -60,7 +89,10 @@ fn run(c: &mut Criterion) {
             let mut sum = 0.0;
             for _ in 0..3000 {
                 p.step_smooth(&mut st, &mut s, 1e-3, &mut acc).unwrap();
-                let cart = Cart { acceleration: (2.0 * s.time).sin(), ..Cart::default() };
+                let cart = Cart {
+                    acceleration: (2.0 * s.time).sin(),
+                    ..Cart::default()
+                };
                 sum += p.tip_position(&s, &cart);
                 for sen in &shape {
                     sum += sen.w(&s, &cart);
