@@ -84,7 +84,7 @@ fn run(c: &mut Criterion) {
             let mut s = p.rest_state(0.0);
             let mut acc = |t: f64, out: &mut [f64]| {
                 let (sn, cs) = (2.0 * t).sin_cos();
-                out.copy_from_slice(&[sn, 2.0 * cs, -4.0 * sn, -8.0 * cs]);
+                out[2..6].copy_from_slice(&[sn, 2.0 * cs, -4.0 * sn, -8.0 * cs]);
             };
             let mut sum = 0.0;
             for _ in 0..3000 {
@@ -103,5 +103,40 @@ fn run(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, build, step, run);
+/// Paper Example 1 driven by the planner's `f^10`: 3 s at 1 ms communication
+/// steps, planner evaluations included (one per step: the stepper keeps the
+/// cart motion at the step end for the outputs), tip and 11 shape points read
+/// every step.
+fn example1(c: &mut Criterion) {
+    let pl = planner::Planner::new(&planner::PlannerConfig::paper_example1()).unwrap();
+    let p = Plant::build(&paper(), &PlantConfig::default()).unwrap();
+    let shape: Vec<_> = (0..=10)
+        .map(|i| p.sensor(0.05 * i as f64).unwrap())
+        .collect();
+    c.bench_function("Example 1, 3 s at 1 ms with planner", |b| {
+        b.iter(|| {
+            let mut st = Stepper::new(&p);
+            let mut s = p.rest_state(0.0);
+            let mut acc = |t: f64, out: &mut [f64]| {
+                pl.input_derivatives(t, out);
+            };
+            let mut sum = 0.0;
+            for _ in 0..3000 {
+                p.step_smooth(&mut st, &mut s, 1e-3, &mut acc).unwrap();
+                let cart = st.cart_at(s.time).unwrap();
+                sum += p.tip_position(&s, &cart);
+                for sen in &shape {
+                    sum += sen.w(&s, &cart);
+                }
+            }
+            sum
+        })
+    });
+    let mut d = [0.0; 6];
+    c.bench_function("planner input_derivatives (6)", |b| {
+        b.iter(|| pl.input_derivatives(black_box(1.234), &mut d))
+    });
+}
+
+criterion_group!(benches, build, step, run, example1);
 criterion_main!(benches);

@@ -33,4 +33,4 @@ pub use error::BeamError;
 pub use plant::{Norms, Plant};
 pub use sensor::Sensor;
 pub use state::ModalState;
-pub use stepper::{Stepper, SMOOTH_DERIVATIVES};
+pub use stepper::{Stepper, CART_DERIVATIVES};

@@ -21,15 +21,22 @@
 //! (`R = U L U`), which is exactly area preserving for any rounded coefficients,
 //! so the energy does not drift over millions of steps.
 
+use crate::config::Cart;
 use crate::error::BeamError;
 use crate::plant::Plant;
 use crate::quadrature::gauss_legendre_unit;
 use crate::state::ModalState;
 use nalgebra::{SMatrix, SVector};
 
-/// Number of cart-acceleration derivatives the smooth step's callback fills:
-/// `out = [a, a', a'', a''']` (i.e. `f'', f''', f'''', f^(5)`).
-pub const SMOOTH_DERIVATIVES: usize = 4;
+/// Length of the slice the smooth step's callback fills with the cart motion
+/// and its derivatives at a time: `out = [f, f', f'', f''', f'''', f^(5)]`
+/// (the layout of `planner::Planner::input_derivatives`). The step uses the
+/// acceleration and its first three derivatives (`out[2..6]`); the rest is kept
+/// for the outputs ([`Stepper::cart_at`]).
+pub const CART_DERIVATIVES: usize = 6;
+
+/// Acceleration derivatives interpolated at each sub-step end: `a, a', a'', a'''`.
+const SMOOTH_DERIVATIVES: usize = 4;
 
 const HERMITE: usize = 2 * SMOOTH_DERIVATIVES;
 const GAUSS_POINTS: usize = 40;
@@ -53,7 +60,7 @@ struct Propagator {
 /// Workspace of the exact steps: propagator caches and the last end-point
 /// derivatives of the smooth acceleration. One per plant instance; it holds no
 /// state of the beam, so a [`ModalState`] can be saved and restored freely.
-/// If the smooth acceleration function itself changes (not merely the time),
+/// If the cart-motion function itself changes (not merely the time),
 /// call [`Stepper::forget_acceleration`].
 #[derive(Debug, Clone)]
 pub struct Stepper {
@@ -61,7 +68,7 @@ pub struct Stepper {
     slots: [Propagator; 2],
     newest: usize,
     last_time: f64,
-    last_derivs: [f64; SMOOTH_DERIVATIVES],
+    last_derivs: [f64; CART_DERIVATIVES],
     has_last: bool,
     herm_poly: [[f64; HERMITE]; HERMITE],
     gauss_u: Vec<f64>,
@@ -187,7 +194,7 @@ impl Stepper {
             slots: [Propagator::empty(n), Propagator::empty(n)],
             newest: 0,
             last_time: f64::NAN,
-            last_derivs: [0.0; SMOOTH_DERIVATIVES],
+            last_derivs: [0.0; CART_DERIVATIVES],
             has_last: false,
             herm_poly,
             gauss_u,
@@ -199,6 +206,21 @@ impl Stepper {
     /// Drop the cached end-point derivatives of the smooth acceleration.
     pub fn forget_acceleration(&mut self) {
         self.has_last = false;
+    }
+
+    /// The cart motion the last smooth step's callback gave at its end time, if
+    /// that time is `time` (bitwise): saves a planner evaluation for the outputs.
+    pub fn cart_at(&self, time: f64) -> Option<Cart> {
+        (self.has_last && self.last_time.to_bits() == time.to_bits()).then(|| {
+            let d = &self.last_derivs;
+            Cart {
+                position: d[0],
+                velocity: d[1],
+                acceleration: d[2],
+                jerk: d[3],
+                snap: d[4],
+            }
+        })
     }
 
     /// Index of the slot holding the coefficients for `h`, computing them if needed.
@@ -346,8 +368,9 @@ impl Plant {
 
     /// Advance `state` over `h` seconds driven by a smooth cart acceleration.
     ///
-    /// `accel(t, out)` fills `out = [a, a', a'', a''']` at time `t` (see
-    /// [`SMOOTH_DERIVATIVES`]). The step is cut into `ceil(h / max_substep)`
+    /// `cart(t, out)` fills `out = [f, f', f'', f''', f'''', f^(5)]` at time `t`
+    /// (see [`CART_DERIVATIVES`]; only `out[2..6]`, the acceleration `a = f''`
+    /// and its first three derivatives, drive the beam). The step is cut into `ceil(h / max_substep)`
     /// equal sub-steps; on each, `a` is replaced by its degree-7 Hermite
     /// interpolant and every oscillator is integrated exactly against it. The
     /// derivatives at a sub-step end are reused as the next start (also across
@@ -358,7 +381,7 @@ impl Plant {
         stepper: &mut Stepper,
         state: &mut ModalState,
         h: f64,
-        accel: &mut dyn FnMut(f64, &mut [f64]),
+        cart: &mut dyn FnMut(f64, &mut [f64]),
     ) -> Result<(), BeamError> {
         check_step(h)?;
         self.check_state(state)?;
@@ -367,14 +390,14 @@ impl Plant {
         let hs = h / count as f64;
         let slot = stepper.slot(self, hs)?;
         let t0 = state.time;
-        let mut d0 = [0.0; SMOOTH_DERIVATIVES];
+        let mut d0 = [0.0; CART_DERIVATIVES];
         if stepper.has_last && stepper.last_time.to_bits() == t0.to_bits() {
             d0 = stepper.last_derivs;
         } else {
-            accel(t0, &mut d0);
+            cart(t0, &mut d0);
         }
         let undamped = self.damping() == 0.0;
-        let mut d1 = [0.0; SMOOTH_DERIVATIVES];
+        let mut d1 = [0.0; CART_DERIVATIVES];
         let mut t1 = t0;
         for j in 0..count {
             t1 = if j + 1 == count {
@@ -382,14 +405,14 @@ impl Plant {
             } else {
                 t0 + (j + 1) as f64 * hs
             };
-            accel(t1, &mut d1);
+            cart(t1, &mut d1);
             let p = &stepper.slots[slot];
             for n in 0..self.modes() {
                 let (mut e, mut v) =
                     homogeneous(undamped, &p.hom[n], state.eta[n], state.eta_dot[n]);
                 let c = &p.herm[n];
                 for k in 0..SMOOTH_DERIVATIVES {
-                    let (x0, x1) = (d0[k], d1[k]);
+                    let (x0, x1) = (d0[2 + k], d1[2 + k]);
                     e += c[k] * x0 + c[SMOOTH_DERIVATIVES + k] * x1;
                     v += c[HERMITE + k] * x0 + c[HERMITE + SMOOTH_DERIVATIVES + k] * x1;
                 }

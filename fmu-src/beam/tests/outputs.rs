@@ -103,7 +103,7 @@ fn slow_move_force_is_total_mass_times_acceleration() {
     let amp = 2.0;
     let mut accel = |t: f64, out: &mut [f64]| {
         let (s, c) = (nu * t).sin_cos();
-        out.copy_from_slice(&[
+        out[2..6].copy_from_slice(&[
             amp * s * s,
             amp * nu * 2.0 * s * c,
             amp * nu * nu * 2.0 * (c * c - s * s),
@@ -114,16 +114,16 @@ fn slow_move_force_is_total_mass_times_acceleration() {
     let mut s = p.rest_state(0.0);
     for _ in 0..100 {
         p.step_smooth(&mut st, &mut s, 0.01, &mut accel).unwrap();
-        let mut d = [0.0; 4];
+        let mut d = [0.0; 6];
         accel(s.time, &mut d);
         let cart = Cart {
-            acceleration: d[0],
-            jerk: d[1],
-            snap: d[2],
+            acceleration: d[2],
+            jerk: d[3],
+            snap: d[4],
             ..Cart::default()
         };
         let f = p.base_force(&s, &cart);
-        let rigid = p.total_mass() * d[0];
+        let rigid = p.total_mass() * d[2];
         // Dynamic part of order (nu / omega_1)^2 = 1e-4 of the peak rigid force.
         assert!(
             (f - rigid).abs() < 1e-3 * p.total_mass() * amp,
@@ -191,7 +191,7 @@ fn force_and_moment_are_rates_of_momentum() {
             -amp * 0.5 * w.powi(4) * c2,
         ]
     };
-    let mut accel = |t: f64, out: &mut [f64]| out.copy_from_slice(&derivs(t)[..4]);
+    let mut accel = |t: f64, out: &mut [f64]| out[2..6].copy_from_slice(&derivs(t)[..4]);
     let cart_at = |t: f64| {
         let d = derivs(t);
         Cart {

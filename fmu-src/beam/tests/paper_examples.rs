@@ -59,9 +59,7 @@ fn run(p: &Plant, pl: &Planner, h: f64) -> Run {
     let mut st = Stepper::new(p);
     let mut s = start(p, pl, 0.0);
     let mut accel = |t: f64, out: &mut [f64]| {
-        let mut d = [0.0; 6];
-        pl.input_derivatives(t, &mut d);
-        out.copy_from_slice(&d[2..6]);
+        pl.input_derivatives(t, out);
     };
     let steps = (3.0 / h).round() as usize;
     let per_tenth = ((0.1 / h).round() as usize).max(1);
@@ -69,7 +67,10 @@ fn run(p: &Plant, pl: &Planner, h: f64) -> Run {
     let mut tip_every_tenth = Vec::new();
     for k in 1..=steps {
         p.step_smooth(&mut st, &mut s, h, &mut accel).unwrap();
-        let tip = p.tip_position(&s, &cart(pl, s.time));
+        // The stepper kept the planner's cart motion at the step end.
+        let c = st.cart_at(s.time).expect("cart motion at the step end");
+        assert_eq!(c, cart(pl, s.time));
+        let tip = p.tip_position(&s, &c);
         tip_error = tip_error.max((tip - pl.sample(s.time).tip_position).abs());
         if k % per_tenth == 0 {
             tip_every_tenth.push(tip);
@@ -152,9 +153,7 @@ fn example1_force_is_the_rate_of_momentum() {
     let mut st = Stepper::new(&p);
     let mut s = start(&p, &pl, 0.0);
     let mut accel = |t: f64, out: &mut [f64]| {
-        let mut d = [0.0; 6];
-        pl.input_derivatives(t, &mut d);
-        out.copy_from_slice(&d[2..6]);
+        pl.input_derivatives(t, out);
     };
     let h = 2e-6;
     let fd8 = [

@@ -82,7 +82,7 @@ fn smooth_step_matches_closed_form_for_any_step() {
     let (amp, nu) = (3.0, 7.0);
     let mut accel = |t: f64, out: &mut [f64]| {
         let (s, c) = (nu * t).sin_cos();
-        out.copy_from_slice(&[
+        out[2..6].copy_from_slice(&[
             amp * s,
             amp * nu * c,
             -amp * nu * nu * s,
@@ -177,10 +177,10 @@ fn smooth_runs_agree_across_communication_steps() {
     let mut accel = |t: f64, out: &mut [f64]| {
         let u = t * (big_t - t);
         let du = big_t - 2.0 * t;
-        out[0] = amp * u * u;
-        out[1] = amp * 2.0 * u * du;
-        out[2] = amp * (2.0 * du * du - 4.0 * u);
-        out[3] = amp * (-8.0 * du - 4.0 * du);
+        out[2] = amp * u * u;
+        out[3] = amp * 2.0 * u * du;
+        out[4] = amp * (2.0 * du * du - 4.0 * u);
+        out[5] = amp * (-8.0 * du - 4.0 * du);
     };
     let tip_at = |h: f64, accel: &mut dyn FnMut(f64, &mut [f64])| -> Vec<f64> {
         let mut st = Stepper::new(&p);
@@ -191,12 +191,12 @@ fn smooth_runs_agree_across_communication_steps() {
             for _ in 0..per_sample {
                 p.step_smooth(&mut st, &mut s, h, accel).unwrap();
             }
-            let mut d = [0.0; 4];
+            let mut d = [0.0; 6];
             accel(s.time, &mut d);
             out.push(p.tip_position(
                 &s,
                 &Cart {
-                    acceleration: d[0],
+                    acceleration: d[2],
                     ..Cart::default()
                 },
             ));
