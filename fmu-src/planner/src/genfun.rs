@@ -22,7 +22,7 @@ use crate::cheb;
 use crate::error::PlanError;
 use crate::jet::Jet;
 use crate::profile::BeamProfile;
-use crate::real::Real;
+use crate::real::{Dd, Real};
 
 /// Largest `k` of [`GeneratingFunctions`] (the planner uses `k <= N <= 40`; the eigenvalue
 /// search uses more, in double-double).
@@ -71,6 +71,18 @@ pub(crate) struct Series<S> {
     pub d2: Vec<S>,
     pub d1: Vec<S>,
     pub d0: Vec<S>,
+}
+
+impl Series<Dd> {
+    fn rounded(&self) -> Series<f64> {
+        let r = |v: &[Dd]| v.iter().map(|x| x.to_f64()).collect();
+        Series {
+            m1: r(&self.m1),
+            d2: r(&self.d2),
+            d1: r(&self.d1),
+            d0: r(&self.d0),
+        }
+    }
 }
 
 /// Builds `g_0..=g_kmax` (`rotation = false`) or `h_0..=h_kmax` (`rotation = true`).
@@ -147,7 +159,8 @@ pub(crate) fn input_coefficients<S: Real>(g: &[Series<S>], h: &[Series<S>]) -> V
         .collect()
 }
 
-/// `g_k`, `h_k` for `k = 0 ..= kmax` of one beam, in `f64`.
+/// `g_k`, `h_k` for `k = 0 ..= kmax` of one beam: built in double-double (so the recursion's
+/// rounding does not accumulate), stored and evaluated in `f64`.
 #[derive(Debug, Clone)]
 pub struct GeneratingFunctions {
     profile: BeamProfile,
@@ -169,13 +182,16 @@ impl GeneratingFunctions {
             });
         }
         let ps = ProfileSeries::new(profile)?;
-        let g = family::<f64>(&ps, profile, kmax, false);
-        let h = family::<f64>(&ps, profile, kmax, true);
-        let c = input_coefficients(&g, &h);
+        let g = family::<Dd>(&ps, profile, kmax, false);
+        let h = family::<Dd>(&ps, profile, kmax, true);
+        let c = input_coefficients(&g, &h)
+            .iter()
+            .map(|v| v.to_f64())
+            .collect();
         Ok(GeneratingFunctions {
             profile: profile.clone(),
-            g,
-            h,
+            g: g.iter().map(Series::rounded).collect(),
+            h: h.iter().map(Series::rounded).collect(),
             c,
         })
     }
