@@ -261,3 +261,26 @@ fn restored_state_continues_identically() {
     }
     assert_eq!(a, b);
 }
+
+#[test]
+fn plant_and_stepper_can_move_between_threads() {
+    fn check<T: Clone + Send + Sync + std::fmt::Debug>() {}
+    check::<Plant>();
+    check::<Stepper>();
+    check::<ModalState>();
+    let p = paper_plant(&PlantConfig::default());
+    let handles: Vec<_> = (0..2)
+        .map(|k| {
+            let p = p.clone();
+            std::thread::spawn(move || {
+                let mut st = Stepper::new(&p);
+                let mut s = p.rest_state(0.0);
+                p.step_linear(&mut st, &mut s, 1e-3, k as f64, 0.0).unwrap();
+                s
+            })
+        })
+        .collect();
+    let states: Vec<_> = handles.into_iter().map(|h| h.join().unwrap()).collect();
+    assert_eq!(states[0], p.rest_state(1e-3));
+    assert_ne!(states[1], states[0]);
+}
