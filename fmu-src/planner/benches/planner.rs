@@ -1,1 +1,40 @@
-fn main() {}
+//! Planner construction, one sample, the state at one point, and the natural frequencies, for
+//! the paper's beam (Example 1, N = 10).
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use planner::{natural_frequencies, BeamProfile, Planner, PlannerConfig};
+
+fn benches(c: &mut Criterion) {
+    let config = PlannerConfig::paper_example1();
+    c.bench_function("planner_new_paper_beam_N10", |b| {
+        b.iter(|| Planner::new(black_box(&config)).unwrap())
+    });
+    let p = Planner::new(&config).unwrap();
+    let mut t = 0.0;
+    c.bench_function("sample_N10", |b| {
+        b.iter(|| {
+            t = (t + 0.000_731) % 3.0;
+            p.sample(black_box(t))
+        })
+    });
+    let mut d = [0.0; 6];
+    c.bench_function("input_derivatives_0_to_5_N10", |b| {
+        b.iter(|| {
+            t = (t + 0.000_731) % 3.0;
+            p.input_derivatives(black_box(t), &mut d)
+        })
+    });
+    c.bench_function("state_x_t_N10", |b| {
+        b.iter(|| {
+            t = (t + 0.000_731) % 3.0;
+            p.state(black_box(0.3), black_box(t))
+        })
+    });
+    let profile = BeamProfile::paper();
+    c.bench_function("natural_frequencies_10", |b| {
+        b.iter(|| natural_frequencies(black_box(&profile), 10).unwrap())
+    });
+}
+
+criterion_group!(planner_benches, benches);
+criterion_main!(planner_benches);

@@ -201,6 +201,12 @@ impl GevreyBump {
         self.ln_ie - self.four_p
     }
 
+    /// `I_e = I exp(4^p) = int_0^T psi_0 / max psi_0` (`max psi_0 = psi_0(T/2) = exp(-4^p)`):
+    /// the normalizing integral without the scale that underflows for `s` near 1.
+    pub fn scaled_normalizing_integral(&self) -> f64 {
+        self.ie
+    }
+
     /// `I = int_0^T psi_0` (may underflow to 0 for `s` near 1; see
     /// [`Self::ln_normalizing_integral`]).
     pub fn normalizing_integral(&self) -> f64 {
