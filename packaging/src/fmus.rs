@@ -30,8 +30,14 @@ pub struct FmuEntry {
 
 /// The FMUs `cargo run -p packaging --release` writes.
 ///
-/// The MovingCantileverBeam entry is added once `moving_beam` exposes its definition.
-pub const FMUS: &[FmuEntry] = &[];
+/// `MovingCantileverBeam`: the beam with its planner (`fmu-src/moving-beam`).
+pub const FMUS: &[FmuEntry] = &[FmuEntry {
+    package: "moving-beam",
+    target: BuildTarget::Lib {
+        lib_name: "MovingCantileverBeam",
+    },
+    definition: || &MovingCantileverBeam::DEFINITION,
+}];
 
 /// The layer's `Decay` reference model (`--example`): the tool's self-test.
 pub const EXAMPLE: FmuEntry = FmuEntry {

@@ -4,6 +4,7 @@ The Makefile builds the FMU before pytest runs; the fixture builds it too when
 it is missing, so `pytest tests/python` also works on its own.
 """
 
+import os
 import pathlib
 import shutil
 import subprocess
@@ -13,7 +14,8 @@ import pytest
 from fmpy import extract, read_model_description
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU_DIR = ROOT / "target" / "fmu"
+# The packaging tool writes into <cargo target dir>/fmu.
+FMU_DIR = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 
 
 def _fmu(identifier: str) -> pathlib.Path:

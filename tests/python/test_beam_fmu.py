@@ -100,41 +100,63 @@ def test_example2_initial_state(beam_md, beam_dir):
         names=("tip.position", "ff.tipPosition", "beam.vibrationEnergy"),
         planner__y0="1 + 10*t^2*exp(-2*t)",
     )
-    assert out[0, 0] == pytest.approx(1.0, abs=1e-9)  # y0(0) = 1
-    assert np.max(np.abs(out[:, 0] - out[:, 1])) < 1e-8
+    # the beam starts in the planned, non-steady state: tip = planned y1(0) = L2 y0 (not y0(0) = 1)
+    assert abs(out[0, 0] - 1.0) > 1e-3
+    dev = np.max(np.abs(out[:, 0] - out[:, 1]))
+    print(f"Example 2: max |tip - planned tip| = {dev:.2e} m")
+    assert dev < 1e-9
     assert out[-1, 2] < 1e-12
 
 
-def external_drive_error(md, unzip_dir, h, stop=3.5):
-    """Internal drive vs the planner's ff.* fed back into cart.* by this master."""
+def external_drive_error(md, unzip_dir, h, orders=(1,), stop=3.5):
+    """Internal drive vs the planner's ff.* fed back into cart.* by this master, with the
+    acceleration's derivatives of the given orders passed as input derivatives."""
     ref = run(md, unzip_dir, stop=stop, h=h)
     inst = Instance(md, unzip_dir, name="external")
     inst.initialize(planner__drivesCart=False)
     ff = ["ff.position", "ff.velocity", "ff.acceleration"]
     cart = [inst.vr(n) for n in ("cart.position", "cart.velocity", "cart.acceleration")]
     acc_vr = inst.vr("cart.acceleration")
-    tip = [inst.get("tip.position")]
+    ff_acc_vr = inst.vr("ff.acceleration")
+    tip = []
     n = int(round(stop / h))
-    for _ in range(n):
+    for k in range(n + 1):
+        # inputs at this communication point, then the outputs that depend on them
         inst.slave.setReal(cart, inst.get_reals(ff))
-        slope = inst.slave.getRealOutputDerivatives([inst.vr("ff.acceleration")], [1])
-        inst.slave.setRealInputDerivatives([acc_vr], [1], slope)
-        inst.step(h)
+        for order in orders:
+            d = inst.slave.getRealOutputDerivatives([ff_acc_vr], [order])
+            inst.slave.setRealInputDerivatives([acc_vr], [order], d)
         tip.append(inst.get("tip.position"))
+        if k < n:
+            inst.step(h)
     inst.free()
     return np.max(np.abs(np.array(tip) - ref[:, 0]))
 
 
-def test_external_drive_matches_internal_second_order(beam_md, beam_dir):
-    steps = [4e-3, 2e-3, 1e-3]
-    errs = [external_drive_error(beam_md, beam_dir, h) for h in steps]
-    print("\n h        max |tip_ext - tip_int|   order")
+def convergence_table(md, unzip_dir, orders, steps=(4e-3, 2e-3, 1e-3)):
+    errs = [external_drive_error(md, unzip_dir, h, orders) for h in steps]
+    print(f"\n input derivatives {orders}:   h      max |tip_ext - tip_int|   order")
+    rates = []
     for i, (h, e) in enumerate(zip(steps, errs)):
-        order = "" if i == 0 else f"{np.log(errs[i - 1] / e) / np.log(steps[i - 1] / h):.2f}"
-        print(f" {h:.0e}   {e:.3e}              {order}")
+        rate = "" if i == 0 else f"{np.log(errs[i - 1] / e) / np.log(steps[i - 1] / h):.2f}"
+        if i:
+            rates.append(np.log(errs[i - 1] / e) / np.log(steps[i - 1] / h))
+        print(f"                              {h:.0e}   {e:.3e}              {rate}")
+    return errs, rates
+
+
+def test_external_drive_with_slope_is_second_order(beam_md, beam_dir):
+    # The linear acceleration over each step misses a''(t) tau^2 / 2, a forcing bias of
+    # a'' h^2 / 6 per step: the tip error is O(h^2). Measured: 6.7e-7 m at 1 ms.
+    errs, rates = convergence_table(beam_md, beam_dir, (1,))
+    assert errs[-1] < 1e-6
+    assert all(1.9 < p < 2.1 for p in rates)
+
+
+def test_external_drive_with_two_derivatives_is_third_order(beam_md, beam_dir):
+    errs, rates = convergence_table(beam_md, beam_dir, (1, 2))
     assert errs[-1] < 1e-7
-    orders = [np.log(errs[i] / errs[i + 1]) / np.log(steps[i] / steps[i + 1]) for i in range(2)]
-    assert all(1.8 < p < 2.3 for p in orders)
+    assert all(2.8 < p < 3.2 for p in rates)
 
 
 def test_state_roundtrip_bitwise(beam_md, beam_dir):
