@@ -20,24 +20,30 @@ use crate::genfun::{family, input_coefficients, ProfileSeries};
 use crate::profile::BeamProfile;
 use crate::real::{Dd, Real};
 
-/// Terms of the characteristic series used by [`natural_frequencies`].
-pub const EIGEN_TERMS: usize = 100;
+/// Terms of the characteristic series used by [`natural_frequencies`] for `count` modes:
+/// `max(60, 4 count + 40)`, at most [`crate::genfun::MAX_K`].
+pub fn eigen_terms(count: usize) -> usize {
+    (4 * count + 40).clamp(60, crate::genfun::MAX_K)
+}
 
-/// The characteristic coefficients `c_0 ..= c_kmax` in double-double.
+/// The scaled characteristic coefficients `sigma^l c_l`, `l = 0 ..= kmax`, in double-double
+/// (`sigma` a power of two; the `c_l` alone underflow for `l` above about 40).
 pub fn characteristic_coefficients(
     profile: &BeamProfile,
     kmax: usize,
+    sigma: f64,
 ) -> Result<Vec<Dd>, PlanError> {
     let ps = ProfileSeries::new(profile)?;
-    let g = family::<Dd>(&ps, profile, kmax, false);
-    let h = family::<Dd>(&ps, profile, kmax, true);
+    let g = family::<Dd>(&ps, profile, kmax, false, sigma);
+    let h = family::<Dd>(&ps, profile, kmax, true, sigma);
     Ok(input_coefficients(&g, &h))
 }
 
-/// `D(-z^4)` and the bound on what is lost to truncation and rounding there.
-fn characteristic(c: &[Dd], z: Dd) -> (Dd, f64) {
+/// `D(-z^4)` (scaled: `sum_l sigma^l c_l (mu / sigma)^l`) and the bound on what is lost to
+/// truncation and rounding there.
+fn characteristic(c: &[Dd], z: Dd, inv_sigma: f64) -> (Dd, f64) {
     let z2 = z * z;
-    let mu = -(z2 * z2);
+    let mu = -(z2 * z2) * Dd::from_f64(inv_sigma);
     let mut s = Dd::from_f64(0.0);
     for &cl in c.iter().rev() {
         s = s * mu + cl;
@@ -57,7 +63,7 @@ fn characteristic(c: &[Dd], z: Dd) -> (Dd, f64) {
 
 /// The first `count` natural frequencies (rad/s, ascending) of the beam clamped at `x = L`.
 pub fn natural_frequencies(profile: &BeamProfile, count: usize) -> Result<Vec<f64>, PlanError> {
-    natural_frequencies_with_terms(profile, count, EIGEN_TERMS)
+    natural_frequencies_with_terms(profile, count, eigen_terms(count))
 }
 
 /// [`natural_frequencies`] with a chosen number of series terms (for accuracy studies).
@@ -69,7 +75,6 @@ pub fn natural_frequencies_with_terms(
     if count == 0 {
         return Ok(Vec::new());
     }
-    let c = characteristic_coefficients(profile, kmax.max(2))?;
     // Asymptotic spacing of the roots in z = sqrt(omega): pi / int (rho/EI)^(1/4) dx.
     let npts = 400;
     let l = profile.length;
@@ -78,20 +83,26 @@ pub fn natural_frequencies_with_terms(
         let x = l * (i as f64 + 0.5) / npts as f64;
         integral += (profile.rho.eval(x) / profile.ei.eval(x)).powf(0.25) * l / npts as f64;
     }
-    let dz = std::f64::consts::PI / integral / 16.0;
+    let spacing = std::f64::consts::PI / integral;
+    let dz = spacing / 16.0;
+    // Scan to twice the asymptotic estimate of the last root; scale by mu there.
+    let z_max = 2.0 * spacing * (count as f64 + 1.0);
+    let sigma = 2f64.powi(z_max.powi(4).log2().round() as i32);
+    let inv_sigma = 1.0 / sigma;
+    let c = characteristic_coefficients(profile, kmax.max(2), sigma)?;
     let mut roots = Vec::with_capacity(count);
     let mut za = Dd::from_f64(0.0);
-    let (mut da, _) = characteristic(&c, za);
-    let max_steps = 16 * (count + 4) * 4;
+    let (mut da, _) = characteristic(&c, za, inv_sigma);
+    let max_steps = (z_max / dz).ceil() as usize;
     for step in 1..=max_steps {
         let zb = Dd::from_f64(dz * step as f64);
-        let (db, err) = characteristic(&c, zb);
+        let (db, err) = characteristic(&c, zb, inv_sigma);
         if db.to_f64().abs() <= err {
             // The series can no longer resolve D here.
             break;
         }
         if (da.hi < 0.0) != (db.hi < 0.0) {
-            let z = refine(&c, za, da, zb, db);
+            let z = refine(&c, inv_sigma, za, da, zb, db);
             roots.push((z * z).to_f64());
             if roots.len() == count {
                 return Ok(roots);
@@ -108,18 +119,18 @@ pub fn natural_frequencies_with_terms(
 }
 
 /// Illinois (modified regula falsi) in double-double on a sign-changing bracket.
-fn refine(c: &[Dd], mut a: Dd, mut fa: Dd, mut b: Dd, mut fb: Dd) -> Dd {
+fn refine(c: &[Dd], inv_sigma: f64, mut a: Dd, mut fa: Dd, mut b: Dd, mut fb: Dd) -> Dd {
     let mut side = 0i32;
     for _ in 0..200 {
         let width = (b - a).abs().to_f64();
-        if width <= 1e-30 * b.abs().to_f64() {
+        if width <= 1e-28 * b.abs().to_f64() {
             break;
         }
         let mut x = (a * fb - b * fa).div(fb - fa);
         if !(x.to_f64() > a.to_f64() && x.to_f64() < b.to_f64()) {
             x = (a + b).div_f64(2.0);
         }
-        let (fx, _) = characteristic(c, x);
+        let (fx, _) = characteristic(c, x, inv_sigma);
         if fx.hi == 0.0 {
             return x;
         }

@@ -85,12 +85,16 @@ impl Series<Dd> {
     }
 }
 
-/// Builds `g_0..=g_kmax` (`rotation = false`) or `h_0..=h_kmax` (`rotation = true`).
+/// Builds `sigma^k g_k`, `k = 0..=kmax` (`rotation = false`) or `sigma^k h_k`
+/// (`rotation = true`). The scale `sigma` (1 for the planner) keeps the functions in the
+/// exponent range for large `k` (`g_k` falls like `1/(4k)!`): with it the recursion reads
+/// `M_k'' = -sigma rho g_{k-1}` and the special initial conditions are `-sigma m`, `sigma J`.
 pub(crate) fn family<S: Real>(
     ps: &ProfileSeries,
     p: &BeamProfile,
     kmax: usize,
     rotation: bool,
+    sigma: f64,
 ) -> Vec<Series<S>> {
     let l = p.length;
     let cap = ps.capacity(kmax);
@@ -115,17 +119,18 @@ pub(crate) fn family<S: Real>(
     out.push(first);
     for k in 1..=kmax {
         let prev = &out[k - 1].d0;
+        let minus_sigma = S::from_f64(-sigma);
         let q: Vec<S> = cheb::mul(prev, &ps.rho, cap)
             .into_iter()
-            .map(|v| -v)
+            .map(|v| v * minus_sigma)
             .collect();
         let m1_0 = if k == 1 && !rotation {
-            -p.tip_mass
+            -sigma * p.tip_mass
         } else {
             0.0
         };
         let m_0 = if k == 1 && rotation {
-            p.tip_inertia
+            sigma * p.tip_inertia
         } else {
             0.0
         };
@@ -182,8 +187,8 @@ impl GeneratingFunctions {
             });
         }
         let ps = ProfileSeries::new(profile)?;
-        let g = family::<Dd>(&ps, profile, kmax, false);
-        let h = family::<Dd>(&ps, profile, kmax, true);
+        let g = family::<Dd>(&ps, profile, kmax, false, 1.0);
+        let h = family::<Dd>(&ps, profile, kmax, true, 1.0);
         let c = input_coefficients(&g, &h)
             .iter()
             .map(|v| v.to_f64())

@@ -143,8 +143,8 @@ impl Jet {
     /// The jet of the derivative `u'`, of order `n - 1`.
     pub fn differentiate(&self) -> Jet {
         let mut c = [0.0; CAPACITY];
-        for k in 0..self.order {
-            c[k] = (k + 1) as f64 * self.c[k + 1];
+        for (k, ck) in c.iter_mut().enumerate().take(self.order) {
+            *ck = (k + 1) as f64 * self.c[k + 1];
         }
         Jet {
             order: self.order.saturating_sub(1),

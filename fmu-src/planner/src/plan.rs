@@ -275,15 +275,14 @@ impl Planner {
             g[k] = self.gf.g(k, x);
             h[k] = self.gf.h(k, x);
         }
-        for l in 0..=n {
-            let mut d = [0.0; 4];
+        for (l, d) in out.iter_mut().enumerate().take(n + 1) {
+            *d = [0.0; 4];
             for k in 0..=l {
                 let j = l - k;
-                for i in 0..4 {
-                    d[i] += g[k][i] * self.b[j] - h[k][i] * self.a[j];
+                for (i, di) in d.iter_mut().enumerate() {
+                    *di += g[k][i] * self.b[j] - h[k][i] * self.a[j];
                 }
             }
-            out[l] = d;
         }
     }
 

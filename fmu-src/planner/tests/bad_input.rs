@@ -1,6 +1,8 @@
 //! Bad input gives a typed error naming the offending value, never a panic or NaN.
 
-use planner::{natural_frequencies, BeamProfile, Expr, GevreyBump, PlanError, Planner, PlannerConfig};
+use planner::{
+    natural_frequencies, BeamProfile, Expr, GevreyBump, PlanError, Planner, PlannerConfig,
+};
 
 fn with(f: impl FnOnce(&mut PlannerConfig)) -> Result<Planner, PlanError> {
     let mut c = PlannerConfig::paper_example1();
@@ -17,12 +19,21 @@ fn gevrey_order_duration_and_terms() {
         }
     }
     for t in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(with(|c| c.duration = t), Err(PlanError::BadDuration { .. })), "T = {t}");
+        assert!(
+            matches!(with(|c| c.duration = t), Err(PlanError::BadDuration { .. })),
+            "T = {t}"
+        );
     }
-    assert!(matches!(with(|c| c.t0 = f64::NAN), Err(PlanError::BadStartTime { .. })));
+    assert!(matches!(
+        with(|c| c.t0 = f64::NAN),
+        Err(PlanError::BadStartTime { .. })
+    ));
     assert_eq!(
         with(|c| c.n_terms = 41).unwrap_err(),
-        PlanError::BadTermCount { n_terms: 41, max: 40 }
+        PlanError::BadTermCount {
+            n_terms: 41,
+            max: 40
+        }
     );
     assert!(with(|c| c.n_terms = 40).is_ok());
     assert!(with(|c| c.n_terms = 0).is_ok());
@@ -31,21 +42,43 @@ fn gevrey_order_duration_and_terms() {
 
 #[test]
 fn beam_data() {
-    let bad = |l: f64, m: f64, j: f64, rho: &str, ei: &str| BeamProfile::new(l, m, j, rho, ei).unwrap_err();
-    assert_eq!(bad(0.0, 0.4, 1e-4, "1", "1"), PlanError::BadLength { length: 0.0 });
-    assert_eq!(bad(-0.5, 0.4, 1e-4, "1", "1"), PlanError::BadLength { length: -0.5 });
-    assert_eq!(bad(0.5, -0.1, 1e-4, "1", "1"), PlanError::BadTipMass { tip_mass: -0.1 });
-    assert!(matches!(bad(0.5, 0.4, f64::NAN, "1", "1"), PlanError::BadTipInertia { .. }));
+    let bad = |l: f64, m: f64, j: f64, rho: &str, ei: &str| {
+        BeamProfile::new(l, m, j, rho, ei).unwrap_err()
+    };
+    assert_eq!(
+        bad(0.0, 0.4, 1e-4, "1", "1"),
+        PlanError::BadLength { length: 0.0 }
+    );
+    assert_eq!(
+        bad(-0.5, 0.4, 1e-4, "1", "1"),
+        PlanError::BadLength { length: -0.5 }
+    );
+    assert_eq!(
+        bad(0.5, -0.1, 1e-4, "1", "1"),
+        PlanError::BadTipMass { tip_mass: -0.1 }
+    );
+    assert!(matches!(
+        bad(0.5, 0.4, f64::NAN, "1", "1"),
+        PlanError::BadTipInertia { .. }
+    ));
     // Negative on [0, 0.1): the error names the first bad x.
     match bad(0.5, 0.4, 1e-4, "x - 0.1", "1") {
-        PlanError::BadProfile { what: "rho", x, value, .. } => assert!(x == 0.0 && value < 0.0),
+        PlanError::BadProfile {
+            what: "rho",
+            x,
+            value,
+            ..
+        } => assert!(x == 0.0 && value < 0.0),
         other => panic!("{other:?}"),
     }
     // Zero only at x = 0.1.
     match bad(0.5, 0.4, 1e-4, "(x - 0.1)^2", "1") {
         PlanError::BadProfile { what, x, value, .. } => {
             assert_eq!(what, "rho");
-            assert!((x - 0.1).abs() < 1e-12 && value <= 0.0, "x = {x}, value = {value}");
+            assert!(
+                (x - 0.1).abs() < 1e-12 && value <= 0.0,
+                "x = {x}, value = {value}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -65,7 +98,10 @@ fn beam_data() {
         }
         other => panic!("{other:?}"),
     }
-    assert!(matches!(bad(0.5, 0.4, 1e-4, "1", "EI"), PlanError::Expression { what: "EI", .. }));
+    assert!(matches!(
+        bad(0.5, 0.4, 1e-4, "1", "EI"),
+        PlanError::Expression { what: "EI", .. }
+    ));
 }
 
 #[test]
@@ -93,7 +129,9 @@ fn valid_plans_never_give_nan() {
             let t = i as f64 * 0.01;
             let s = p.sample(t);
             assert!(
-                [s.f, s.df, s.ddf, s.tip_position, s.tip_rotation].iter().all(|v| v.is_finite()),
+                [s.f, s.df, s.ddf, s.tip_position, s.tip_rotation]
+                    .iter()
+                    .all(|v| v.is_finite()),
                 "N = {n}, t = {t}: {s:?}"
             );
             p.input_derivatives(t, &mut d);
@@ -103,5 +141,7 @@ fn valid_plans_never_give_nan() {
         assert_eq!(p.sample(-1.0).f, 0.3);
         assert_eq!(p.sample(3.5).f, 0.0);
     }
-    assert!(natural_frequencies(&BeamProfile::paper(), 0).unwrap().is_empty());
+    assert!(natural_frequencies(&BeamProfile::paper(), 0)
+        .unwrap()
+        .is_empty());
 }

@@ -75,7 +75,10 @@ fn normalizing_integral_by_two_rules() {
         let ts = tanh_sinh(0.0, 0.5 * big_t, big_t, s) + tanh_sinh(0.5 * big_t, big_t, big_t, s);
         let tr = trapezoid(big_t, s, 1 << 16);
         let tr_half = trapezoid(big_t, s, 1 << 15);
-        assert!((tr - tr_half).abs() < 2e-15 * tr, "trapezoid converged: {tr} vs {tr_half}");
+        assert!(
+            (tr - tr_half).abs() < 2e-15 * tr,
+            "trapezoid converged: {tr} vs {tr_half}"
+        );
         // I = exp(shift) * (scaled integral); for s near 1 it underflows, so compare ln I, which
         // double precision holds to a few ulps of |ln I| (that is the relative accuracy of I
         // itself; the planner works with the scaled integral and loses nothing).
@@ -93,10 +96,22 @@ fn normalizing_integral_by_two_rules() {
             (scaled - tr) / tr,
             (scaled - ts) / ts
         );
-        assert!((scaled - tr).abs() < 1e-14 * tr, "s = {s}: {scaled} vs {tr}");
-        assert!((scaled - ts).abs() < 3e-14 * ts, "s = {s}: {scaled} vs tanh-sinh {ts}");
-        assert!((ours - ln_tr).abs() < 1e-14 + ulps, "s = {s}: {ours} vs {ln_tr}");
-        assert!((ours - ln_ts).abs() < 3e-14 + ulps, "s = {s}: {ours} vs tanh-sinh {ln_ts}");
+        assert!(
+            (scaled - tr).abs() < 1e-14 * tr,
+            "s = {s}: {scaled} vs {tr}"
+        );
+        assert!(
+            (scaled - ts).abs() < 3e-14 * ts,
+            "s = {s}: {scaled} vs tanh-sinh {ts}"
+        );
+        assert!(
+            (ours - ln_tr).abs() < 1e-14 + ulps,
+            "s = {s}: {ours} vs {ln_tr}"
+        );
+        assert!(
+            (ours - ln_ts).abs() < 3e-14 + ulps,
+            "s = {s}: {ours} vs tanh-sinh {ln_ts}"
+        );
         // psi at interior points against the cumulative tanh-sinh integral.
         for frac in [0.1, 0.3, 0.5, 0.77, 0.95] {
             let t = frac * big_t;
@@ -106,7 +121,11 @@ fn normalizing_integral_by_two_rules() {
             } else {
                 tanh_sinh(t, big_t, big_t, s) / ts
             };
-            assert!((b.value(t) - exact).abs() < 3e-14, "psi({t}) = {} vs {exact}", b.value(t));
+            assert!(
+                (b.value(t) - exact).abs() < 3e-14,
+                "psi({t}) = {} vs {exact}",
+                b.value(t)
+            );
         }
     }
 }
@@ -126,7 +145,10 @@ fn interior_jet_matches_direct_formula() {
         let scale = (0..=order).fold(0.0f64, |m, k| m.max(psi0.derivative(k).abs()));
         for k in 0..=order {
             let (x, y) = (ours.derivative(k), psi0.derivative(k));
-            assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-3 * scale), "t = {t}, k = {k}: {x} vs {y}");
+            assert!(
+                (x - y).abs() <= 1e-12 * y.abs().max(1e-3 * scale),
+                "t = {t}, k = {k}: {x} vs {y}"
+            );
         }
         // psi' = -psi_0 / I.
         let j = b.jet(t, order);
@@ -167,11 +189,23 @@ fn near_the_ends_every_derivative_is_finite_and_correct() {
             // Compare in log space where the values underflow.
             for (k, c) in closed.iter().enumerate() {
                 let d = j.derivative(k + 1);
-                let lc = ln0 + [1.0, g1, g2 + g1 * g1, g3 + 3.0 * g1 * g2 + g1.powi(3)][k].abs().ln();
+                let lc = ln0
+                    + [1.0, g1, g2 + g1 * g1, g3 + 3.0 * g1 * g2 + g1.powi(3)][k]
+                        .abs()
+                        .ln();
                 if lc > -700.0 {
-                    assert!((d - c).abs() <= 1e-11 * c.abs(), "t = {tt}, k = {}: {d} vs {c}", k + 1);
+                    assert!(
+                        (d - c).abs() <= 1e-11 * c.abs(),
+                        "t = {tt}, k = {}: {d} vs {c}",
+                        k + 1
+                    );
                 } else {
-                    assert_eq!(d, 0.0, "t = {tt}, k = {}: true value exp({lc}) underflows", k + 1);
+                    assert_eq!(
+                        d,
+                        0.0,
+                        "t = {tt}, k = {}: true value exp({lc}) underflows",
+                        k + 1
+                    );
                 }
             }
         }
@@ -196,7 +230,10 @@ fn symmetry_of_all_derivatives() {
         for k in 1..=40 {
             let sign = if k % 2 == 0 { -1.0 } else { 1.0 };
             let (x, y) = (r.derivative(k), sign * a.derivative(k));
-            assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-300), "t = {t}, k = {k}: {x} vs {y}");
+            assert!(
+                (x - y).abs() <= 1e-12 * y.abs().max(1e-300),
+                "t = {t}, k = {k}: {x} vs {y}"
+            );
         }
     }
 }

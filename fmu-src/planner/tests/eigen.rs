@@ -21,7 +21,7 @@ const BETA_L: [f64; 10] = [
 
 #[test]
 fn uniform_cantilever_matches_textbook_values() {
-    let (l, rho, ei) = (0.5, 0.11, 0.29);
+    let (l, rho, ei): (f64, f64, f64) = (0.5, 0.11, 0.29);
     let p = BeamProfile::new(l, 0.0, 0.0, "0.11", "0.29").unwrap();
     let omega = natural_frequencies(&p, 10).unwrap();
     for (n, (w, bl)) in omega.iter().zip(BETA_L).enumerate() {
@@ -33,13 +33,43 @@ fn uniform_cantilever_matches_textbook_values() {
         }
         assert!((x - bl).abs() < 1e-12 * bl, "table value {bl} vs root {x}");
         let bl = x;
-        let exact = bl * bl / (l * l) * (ei / rho as f64).sqrt();
+        let exact = bl * bl / (l * l) * (ei / rho).sqrt();
         let rel = (w - exact).abs() / exact;
         println!(
             "mode {}: omega = {w:.15e}, textbook {exact:.15e}, rel {rel:.1e}",
             n + 1
         );
         assert!(rel < 1e-14, "mode {}: {w} vs {exact}", n + 1);
+    }
+}
+
+/// Where the method stops being exact: uniform cantilever, modes 1-18, 128 terms.
+#[test]
+fn accuracy_by_mode() {
+    let (l, rho, ei): (f64, f64, f64) = (0.5, 0.11, 0.29);
+    let p = BeamProfile::new(l, 0.0, 0.0, "0.11", "0.29").unwrap();
+    let omega = natural_frequencies_with_terms(&p, 18, 128).unwrap();
+    // The search refuses to go where D cannot be resolved.
+    assert!(natural_frequencies_with_terms(&p, 40, 128).is_err());
+    for (n, w) in omega.iter().enumerate() {
+        let mut x = (n as f64 + 0.5) * std::f64::consts::PI;
+        if n == 0 {
+            x = 1.875;
+        }
+        for _ in 0..30 {
+            let f = x.cos() + 1.0 / x.cosh();
+            let df = -x.sin() - x.tanh() / x.cosh();
+            x -= f / df;
+        }
+        let exact = x * x / (l * l) * (ei / rho).sqrt();
+        let rel = (w - exact).abs() / exact;
+        println!("mode {}: rel. error {rel:.1e}", n + 1);
+        let tol = match n + 1 {
+            1..=14 => 1e-15,
+            15..=16 => 1e-12,
+            _ => 1e-9,
+        };
+        assert!(rel < tol, "mode {}: {rel:e}", n + 1);
     }
 }
 
