@@ -31,7 +31,8 @@ cargo-test:
 pytest: venv fmu
 	$(PY) -m pytest -q tests/python
 
-test: sysdeps venv lint cargo-test fmu pytest
+# The FMU is packaged before `cargo test`: the Rust end-to-end tests import it.
+test: sysdeps venv lint fmu cargo-test pytest
 
 demo: sysdeps venv fmu
 	$(PY) examples/paper_example1.py

@@ -311,7 +311,15 @@ impl Sim {
                 .map_err(fail)?;
         }
         self.state.time = end;
-        self.planner.input_derivatives(end, &mut self.ff);
+        match self.stepper.cart_at(end) {
+            // The smooth step's last callback was at `end`: reuse it (f^(5) is not an output).
+            Some(c) if self.drives_cart => {
+                self.ff = [c.position, c.velocity, c.acceleration, c.jerk, c.snap, 0.0];
+            }
+            _ => {
+                self.planner.input_derivatives(end, &mut self.ff);
+            }
+        }
         self.update_plan(end);
         Ok(())
     }
