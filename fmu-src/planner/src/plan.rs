@@ -321,3 +321,19 @@ impl Planner {
         s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shareable<T: Clone + Send + Sync + std::fmt::Debug>() {}
+
+    #[test]
+    fn planner_and_inputs_are_shareable_across_threads() {
+        shareable::<Planner>();
+        shareable::<PlannerConfig>();
+        shareable::<Expr>();
+        shareable::<GeneratingFunctions>();
+        shareable::<GevreyBump>();
+    }
+}

@@ -90,3 +90,74 @@ fn paper_beam_agrees_between_term_counts() {
     }
     assert!(b.windows(2).all(|w| w[0] < w[1]));
 }
+
+/// Shooting oracle for the tip-mass case: integrate `u' , u'' = M/EI, M'' = omega^2 rho u` from
+/// the tip conditions (paper eq. 5.6-5.7) with classical RK4 and return
+/// `D(omega) = u1(L) u2'(L) - u2(L) u1'(L)` for the two tip solutions.
+fn shooting(p: &BeamProfile, omega: f64, steps: usize) -> f64 {
+    let w2 = omega * omega;
+    let rhs = |x: f64, y: [f64; 4]| -> [f64; 4] {
+        [y[1], y[2] / p.ei.eval(x), y[3], w2 * p.rho.eval(x) * y[0]]
+    };
+    let solve = |y0: [f64; 4]| -> [f64; 4] {
+        let h = p.length / steps as f64;
+        let mut y = y0;
+        for i in 0..steps {
+            let x = i as f64 * h;
+            let add = |a: [f64; 4], b: [f64; 4], s: f64| {
+                [
+                    a[0] + s * b[0],
+                    a[1] + s * b[1],
+                    a[2] + s * b[2],
+                    a[3] + s * b[3],
+                ]
+            };
+            let k1 = rhs(x, y);
+            let k2 = rhs(x + 0.5 * h, add(y, k1, 0.5 * h));
+            let k3 = rhs(x + 0.5 * h, add(y, k2, 0.5 * h));
+            let k4 = rhs(x + h, add(y, k3, h));
+            for j in 0..4 {
+                y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+        }
+        y
+    };
+    let a = solve([1.0, 0.0, 0.0, p.tip_mass * w2]);
+    let b = solve([0.0, 1.0, -p.tip_inertia * w2, 0.0]);
+    a[0] * b[1] - b[0] * a[1]
+}
+
+#[test]
+fn paper_beam_matches_a_shooting_method() {
+    let p = BeamProfile::paper();
+    let omega = natural_frequencies(&p, 5).unwrap();
+    for (n, &w) in omega.iter().enumerate() {
+        // Root of the shooting determinant by secant from the series value.
+        let steps = 20_000;
+        let (mut a, mut b) = (w * (1.0 - 1e-6), w * (1.0 + 1e-6));
+        let (mut fa, mut fb) = (shooting(&p, a, steps), shooting(&p, b, steps));
+        assert!(
+            fa * fb < 0.0,
+            "mode {}: no sign change of the shooting determinant near {w}",
+            n + 1
+        );
+        for _ in 0..30 {
+            if fb == 0.0 || fb == fa {
+                break;
+            }
+            let c = b - fb * (b - a) / (fb - fa);
+            if (c - b).abs() < 1e-15 * w {
+                b = c;
+                break;
+            }
+            (a, fa) = (b, fb);
+            (b, fb) = (c, shooting(&p, c, steps));
+        }
+        let rel = (b - w).abs() / w;
+        println!(
+            "mode {}: series {w:.15e}, RK4 shooting {b:.15e}, rel {rel:.1e}",
+            n + 1
+        );
+        assert!(rel < 1e-11, "mode {}", n + 1);
+    }
+}
