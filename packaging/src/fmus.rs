@@ -31,13 +31,23 @@ pub struct FmuEntry {
 /// The FMUs `cargo run -p packaging --release` writes.
 ///
 /// `MovingCantileverBeam`: the beam with its planner (`fmu-src/moving-beam`).
-pub const FMUS: &[FmuEntry] = &[FmuEntry {
-    package: "moving-beam",
-    target: BuildTarget::Lib {
-        lib_name: "MovingCantileverBeam",
+/// `ServoAxis`: the servo-controlled cart that drives it in coupled runs (`fmu-src/servo-axis`).
+pub const FMUS: &[FmuEntry] = &[
+    FmuEntry {
+        package: "moving-beam",
+        target: BuildTarget::Lib {
+            lib_name: "MovingCantileverBeam",
+        },
+        definition: || &MovingCantileverBeam::DEFINITION,
     },
-    definition: || &MovingCantileverBeam::DEFINITION,
-}];
+    FmuEntry {
+        package: "servo-axis",
+        target: BuildTarget::Lib {
+            lib_name: "ServoAxis",
+        },
+        definition: || &ServoAxis::DEFINITION,
+    },
+];
 
 /// The layer's `Decay` reference model (`--example`): the tool's self-test.
 pub const EXAMPLE: FmuEntry = FmuEntry {
