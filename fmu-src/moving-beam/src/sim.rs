@@ -110,6 +110,12 @@ fn plan_error(e: PlanError) -> ModelError {
             }
         }
         PlanError::EigenSearch { .. } => "beam.EI",
+        PlanError::SeriesDiverges { .. } => {
+            return parameter(
+                "planner.T",
+                format!("{e} (parameters planner.T, planner.s, planner.N)"),
+            )
+        }
     };
     parameter(name, e)
 }

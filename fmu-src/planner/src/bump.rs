@@ -12,7 +12,8 @@
 //! - `psi_0` is written relative to its maximum at `T/2`:
 //!   `psi_0 = exp(g_mid) e(t)` with `g_mid = -4^p`, `p = 1/(s-1)`, and
 //!   `e(t) = exp(-4^p expm1(-p ln_1p(-d^2)))`, `d = 2t/T - 1` (no cancellation near `T/2`).
-//! - `I_e = int_0^T e` by adaptive Gauss-Legendre (20 points, a panel is split until it agrees
+//! - `I_e = int_0^T e` by adaptive Gauss-Legendre (20 points, initial panels graded toward the
+//!   peak at `T/2`, a panel is split until it agrees
 //!   with its two halves to 1e-15 relative or 1e-19 of the total); the accepted panels on `[0, T/2]` and their
 //!   cumulative integrals are kept, so `psi(t)` is one 20-point rule from the panel start, and
 //!   `psi(t) = F(T - t)/I` for `t > T/2` (no cancellation in the small values near `T`).
@@ -29,6 +30,10 @@ use crate::jet::Jet;
 pub const MIN_GEVREY_ORDER: f64 = 1.05;
 
 const GL_POINTS: usize = 20;
+
+/// Initial panels of the normalizing quadrature on `[0, T/2]`: `[0, T/4]`, then halving toward
+/// `T/2` down to a width of `T 2^-(GRADED_PANELS+1)`.
+const GRADED_PANELS: usize = 50;
 
 /// Gauss-Legendre nodes and weights on `[-1, 1]` (Newton on `P_n`, Golub-Welsch-free).
 fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
@@ -102,22 +107,18 @@ impl GevreyBump {
         };
         let half = 0.5 * duration;
         let mut panels: Vec<(f64, f64, f64)> = Vec::new();
-        let n0 = 16;
-        let rough: f64 = (0..n0)
-            .map(|i| {
-                b.rule(
-                    half * i as f64 / n0 as f64,
-                    half * (i + 1) as f64 / n0 as f64,
-                )
-            })
-            .sum();
+        // `e` peaks at `T/2` with width ~ `T / sqrt(8 p 4^p)` (1.4e-7 T at s = 1.05): the
+        // initial panels are graded geometrically toward `T/2` so no spike hides between nodes.
+        let edges: Vec<f64> = std::iter::once(0.0)
+            .chain((1..=GRADED_PANELS).map(|k| half - half * 0.5f64.powi(k as i32)))
+            .chain(std::iter::once(half))
+            .collect();
+        let rough: f64 = edges.windows(2).map(|w| b.rule(w[0], w[1])).sum();
         // Panels agree with their halves to 1e-15 relative, or to 1e-19 of the half integral
         // (where e is negligible against psi's values of order 1).
         let floor = 1e-19 * rough;
-        for i in 0..n0 {
-            let a = half * i as f64 / n0 as f64;
-            let c = half * (i + 1) as f64 / n0 as f64;
-            b.adapt(a, c, b.rule(a, c), floor, 0, &mut panels)
+        for w in edges.windows(2) {
+            b.adapt(w[0], w[1], b.rule(w[0], w[1]), floor, 0, &mut panels)
                 .ok_or(PlanError::BumpQuadrature { s, duration })?;
         }
         panels.sort_by(|x, y| x.0.total_cmp(&y.0));

@@ -111,4 +111,24 @@ pub enum PlanError {
         /// Where the search stopped.
         omega_max: f64,
     },
+    /// The truncated input series has not converged: its first omitted term exceeds the last
+    /// kept one or a fixed fraction of the whole (`plan::SERIES_TOLERANCE`), so `f^N` would
+    /// not do the transfer.
+    #[error(
+        "the input series f^N has not converged for T = {duration} s, s = {s}, N = {n_terms}: the acceleration term {n_terms} reaches {last_kept:.3e} m/s^2 and the first omitted one {first_omitted:.3e} m/s^2 (acceleration scale {scale:.3e} m/s^2); lengthen T, raise s or raise N"
+    )]
+    SeriesDiverges {
+        /// `N`.
+        n_terms: usize,
+        /// `T`, s.
+        duration: f64,
+        /// Gevrey order.
+        s: f64,
+        /// `max_t |c_N y^(2N+2)(t)|` over the move, m/s^2.
+        last_kept: f64,
+        /// `max_t |c_{N+1} y^(2N+4)(t)|` over the move, m/s^2.
+        first_omitted: f64,
+        /// `max_t sum_l |c_l y^(2l+2)(t)|` over the move, m/s^2.
+        scale: f64,
+    },
 }

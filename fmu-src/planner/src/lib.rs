@@ -27,5 +27,5 @@ pub use error::PlanError;
 pub use expr::{Expr, ExprError};
 pub use genfun::GeneratingFunctions;
 pub use jet::Jet;
-pub use plan::{PlanSample, PlannedState, Planner, PlannerConfig};
+pub use plan::{PlanSample, PlannedState, Planner, PlannerConfig, SeriesTail};
 pub use profile::BeamProfile;

@@ -31,6 +31,16 @@ use crate::profile::BeamProfile;
 /// Largest supported number of series terms `N`.
 pub const MAX_TERMS: usize = 40;
 
+/// Largest accepted ratio of the first omitted acceleration term to the acceleration scale (see
+/// [`Planner::series_tail`]). For the paper's move (`T = 3`, `s = 1.5`) the ratio is 1.1e-2 at
+/// `N = 1`, 4e-5 at `N = 2`, 4e-33 at `N = 10`; at `N = 10` it is 1.6e-5 for `T = 0.1` s and
+/// 5.2e-2 for `T = 0.05` s (refused: f^10 there misses 1e11 m/s^2).
+pub const SERIES_TOLERANCE: f64 = 2e-2;
+
+/// Points over the move, and again in the bump's transition, at which
+/// [`Planner::series_tail`] samples the series terms.
+pub const SERIES_CHECK_POINTS: usize = 129;
+
 /// Number of points per trajectory at which [`Planner::new`] checks that `y0`, `yT` and their
 /// derivatives are finite.
 pub const TRAJECTORY_CHECK_POINTS: usize = 65;
@@ -68,6 +78,17 @@ impl PlannerConfig {
             n_terms: 10,
         }
     }
+}
+
+/// Convergence measures of the input series over the move, m/s^2 (see [`Planner::series_tail`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeriesTail {
+    /// `max_t |c_N y^(2N+2)(t)|`.
+    pub last_kept: f64,
+    /// `max_t |c_{N+1} y^(2N+4)(t)|`.
+    pub first_omitted: f64,
+    /// `max_t sum_{l<=N} |c_l y^(2l+2)(t)|`.
+    pub scale: f64,
 }
 
 /// The planned input and tip motion at one time.
@@ -123,7 +144,8 @@ impl Planner {
             return Err(PlanError::BadStartTime { t0: config.t0 });
         }
         let bump = GevreyBump::new(config.s, config.duration)?;
-        let gf = GeneratingFunctions::new(&config.profile, config.n_terms)?;
+        // One term more than used: the first omitted term of the series is checked.
+        let gf = GeneratingFunctions::new(&config.profile, config.n_terms + 1)?;
         let mut factorial = [1.0; CAPACITY];
         for k in 1..CAPACITY {
             factorial[k] = factorial[k - 1] * k as f64;
@@ -138,7 +160,52 @@ impl Planner {
             factorial,
         };
         planner.check_trajectories()?;
+        let tail = planner.series_tail();
+        if tail.first_omitted > tail.last_kept || tail.first_omitted > SERIES_TOLERANCE * tail.scale
+        {
+            return Err(PlanError::SeriesDiverges {
+                n_terms: config.n_terms,
+                duration: config.duration,
+                s: config.s,
+                last_kept: tail.last_kept,
+                first_omitted: tail.first_omitted,
+                scale: tail.scale,
+            });
+        }
         Ok(planner)
+    }
+
+    /// How far the acceleration series `f^N'' = sum_{l<=N} c_l y^(2l+2)` has converged: the
+    /// largest magnitudes over the move (at [`SERIES_CHECK_POINTS`] points of `[t0, t0 + T]`) of
+    /// its last kept term, of the first omitted term and of the sum of all kept terms' moduli.
+    /// [`Planner::new`] refuses a plan whose terms still grow at `N`, or whose first omitted term
+    /// exceeds [`SERIES_TOLERANCE`] of the scale (the Gevrey series converges for every `T` and
+    /// `s`, but for a short `T` or an `s` near 1 only after many more terms than `N`).
+    pub fn series_tail(&self) -> SeriesTail {
+        let n = self.config.n_terms;
+        let mut tail = SeriesTail {
+            last_kept: 0.0,
+            first_omitted: 0.0,
+            scale: 0.0,
+        };
+        // Uniform points over the move, and as many in the bump's transition around `T/2`,
+        // whose half width is ~ `T sigma` with `sigma = 1 / sqrt(8 p 4^p)`, `p = 1/(s-1)`
+        // (narrow for `s` near 1, where the move is nearly a jump at `t0 + T/2`).
+        let big_t = self.config.duration;
+        let p = 1.0 / (self.config.s - 1.0);
+        let half_width = (12.0 / (8.0 * p * 4f64.powf(p)).sqrt()).min(0.5);
+        let m = (SERIES_CHECK_POINTS - 1) as f64;
+        let uniform = (0..SERIES_CHECK_POINTS).map(|i| big_t * i as f64 / m);
+        let centre = (0..SERIES_CHECK_POINTS)
+            .map(|i| big_t * (0.5 + half_width * (2.0 * i as f64 / m - 1.0)));
+        for tau in uniform.chain(centre) {
+            let y = self.flat_output_jet(self.config.t0 + tau, self.jet_order(4));
+            let term = |l: usize| (self.c[l] * self.d(&y, 2 * l + 2)).abs();
+            tail.last_kept = tail.last_kept.max(term(n));
+            tail.first_omitted = tail.first_omitted.max(term(n + 1));
+            tail.scale = tail.scale.max((0..=n).map(term).sum());
+        }
+        tail
     }
 
     fn check_trajectories(&self) -> Result<(), PlanError> {
@@ -183,17 +250,17 @@ impl Planner {
 
     /// `c_0 ..= c_N` of `f^N = sum c_l y^(2l)`.
     pub fn input_coefficients(&self) -> &[f64] {
-        &self.c
+        &self.c[..=self.config.n_terms]
     }
 
     /// `g_{k,x}(L)`, `k <= N` (operator `L1`).
     pub fn l1_coefficients(&self) -> &[f64] {
-        &self.a
+        &self.a[..=self.config.n_terms]
     }
 
     /// `h_{k,x}(L)`, `k <= N` (operator `L2`).
     pub fn l2_coefficients(&self) -> &[f64] {
-        &self.b
+        &self.b[..=self.config.n_terms]
     }
 
     /// Highest derivative of `f^N` that [`Self::input_derivatives`] provides: `MAX_ORDER - 2N`.

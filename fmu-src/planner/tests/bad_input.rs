@@ -36,7 +36,12 @@ fn gevrey_order_duration_and_terms() {
         }
     );
     assert!(with(|c| c.n_terms = 40).is_ok());
-    assert!(with(|c| c.n_terms = 0).is_ok());
+    // N = 0 is a legal count, but f^0 = y leaves the first correction (larger than y'' here)
+    // out: the planner refuses it rather than plan a move that vibrates.
+    assert!(matches!(
+        with(|c| c.n_terms = 0),
+        Err(PlanError::SeriesDiverges { n_terms: 0, .. })
+    ));
     assert!(GevreyBump::new(1.5, -3.0).is_err());
 }
 
@@ -122,7 +127,7 @@ fn trajectories() {
 
 #[test]
 fn valid_plans_never_give_nan() {
-    for n in [0, 1, 10, 40] {
+    for n in [1, 10, 40] {
         let p = with(|c| c.n_terms = n).unwrap();
         let mut d = [0.0; 8];
         for i in -100..=500 {

@@ -237,3 +237,23 @@ fn symmetry_of_all_derivatives() {
         }
     }
 }
+
+/// Near `s = 1` the bump is a spike of width ~ `1e-7 T` at `T/2`: there `e(t)` is a Gaussian
+/// `exp(-p 4^p d^2)` in `d = 2t/T - 1` up to a relative `O(p d^2) ~ 1e-12`, so Laplace's method
+/// gives `I_e = (T/2) sqrt(pi / (p 4^p))` as an independent oracle.
+#[test]
+fn narrowest_supported_bump_is_normalized() {
+    let (s, big_t) = (planner::bump::MIN_GEVREY_ORDER, 3.0);
+    let b = GevreyBump::new(s, big_t).expect("s = 1.05 is supported");
+    let p = 1.0 / (s - 1.0);
+    let laplace = 0.5 * big_t * (std::f64::consts::PI / (p * 4f64.powf(p))).sqrt();
+    let rel = (b.scaled_normalizing_integral() / laplace - 1.0).abs();
+    println!(
+        "s = {s}: I_e = {:.15e}, Laplace {laplace:.15e}, rel {rel:.1e}",
+        b.scaled_normalizing_integral()
+    );
+    assert!(rel < 1e-9);
+    assert!((b.value(0.5 * big_t) - 0.5).abs() < 1e-12);
+    assert!(b.value(0.5 * big_t - 1e-5) > 1.0 - 1e-12);
+    assert!(b.value(0.5 * big_t + 1e-5) < 1e-12);
+}
