@@ -1,0 +1,384 @@
+//! The FMI 2.0 C ABI of the packaged cdylib, called through libloading (the approach of
+//! `fmu-src/fmi2/tests/c_abi.rs`). The C types are declared here from the FMI 2.0 headers,
+//! independently of the `fmi2` crate under test.
+
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::sync::{Mutex, OnceLock};
+
+use libloading::{Library, Symbol};
+
+use crate::{unpacked, Description, VarType};
+
+pub type Component = *mut c_void;
+pub type FmuState = *mut c_void;
+pub type CStrPtr = *const c_char;
+
+pub const OK: c_int = 0;
+pub const WARNING: c_int = 1;
+pub const DISCARD: c_int = 2;
+pub const ERROR: c_int = 3;
+pub const FATAL: c_int = 4;
+pub const MODEL_EXCHANGE: c_int = 0;
+pub const CO_SIMULATION: c_int = 1;
+pub const LAST_SUCCESSFUL_TIME: c_int = 2;
+
+/// `fmi2CallbackLogger` (variadic in the header).
+pub type Logger = unsafe extern "C" fn(*mut c_void, CStrPtr, c_int, CStrPtr, CStrPtr, ...);
+
+/// `fmi2CallbackFunctions`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct CallbackFunctions {
+    pub logger: Option<Logger>,
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    pub component_environment: *mut c_void,
+}
+
+pub type Instantiate = unsafe extern "C" fn(
+    CStrPtr,
+    c_int,
+    CStrPtr,
+    CStrPtr,
+    *const CallbackFunctions,
+    c_int,
+    c_int,
+) -> Component;
+pub type C0 = unsafe extern "C" fn(Component) -> c_int;
+pub type Free = unsafe extern "C" fn(Component);
+pub type Setup = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int;
+pub type GetR = unsafe extern "C" fn(Component, *const u32, usize, *mut f64) -> c_int;
+pub type SetR = unsafe extern "C" fn(Component, *const u32, usize, *const f64) -> c_int;
+pub type GetI = unsafe extern "C" fn(Component, *const u32, usize, *mut c_int) -> c_int;
+pub type SetI = unsafe extern "C" fn(Component, *const u32, usize, *const c_int) -> c_int;
+pub type GetS = unsafe extern "C" fn(Component, *const u32, usize, *mut CStrPtr) -> c_int;
+pub type SetS = unsafe extern "C" fn(Component, *const u32, usize, *const CStrPtr) -> c_int;
+pub type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int;
+pub type GetState = unsafe extern "C" fn(Component, *mut FmuState) -> c_int;
+pub type SetState = unsafe extern "C" fn(Component, FmuState) -> c_int;
+pub type StateSize = unsafe extern "C" fn(Component, FmuState, *mut usize) -> c_int;
+pub type Serialize = unsafe extern "C" fn(Component, FmuState, *mut c_char, usize) -> c_int;
+pub type Deserialize =
+    unsafe extern "C" fn(Component, *const c_char, usize, *mut FmuState) -> c_int;
+pub type InDerivs =
+    unsafe extern "C" fn(Component, *const u32, usize, *const c_int, *const f64) -> c_int;
+pub type OutDerivs =
+    unsafe extern "C" fn(Component, *const u32, usize, *const c_int, *mut f64) -> c_int;
+pub type RealStatus = unsafe extern "C" fn(Component, c_int, *mut f64) -> c_int;
+
+/// Messages a logger received: (status, category, message).
+pub type Log = Mutex<Vec<(c_int, String, String)>>;
+
+/// Non-variadic logger: on x86-64 System V (and aarch64 Linux) a call through the variadic
+/// `fmi2CallbackLogger` type passes the fixed arguments and the first variadic pointer in the
+/// same registers, so this reads the one `%s` argument the layer passes after its format.
+extern "C" fn logger(
+    env: *mut c_void,
+    _name: CStrPtr,
+    status: c_int,
+    category: CStrPtr,
+    format: CStrPtr,
+    message: CStrPtr,
+) {
+    // SAFETY: the layer passes NUL-terminated strings and the format "%s" (asserted before the
+    // message is read); `env` is a `Log` or NULL.
+    unsafe {
+        assert_eq!(CStr::from_ptr(format).to_bytes(), b"%s");
+        if env.is_null() {
+            return;
+        }
+        let log = &*(env as *const Log);
+        log.lock().unwrap().push((
+            status,
+            CStr::from_ptr(category).to_string_lossy().into_owned(),
+            CStr::from_ptr(message).to_string_lossy().into_owned(),
+        ));
+    }
+}
+
+type Logger6 = extern "C" fn(*mut c_void, CStrPtr, c_int, CStrPtr, CStrPtr, CStrPtr);
+
+/// Callbacks logging into `env` (a `*const Log`, or NULL to drop messages).
+pub fn callbacks(env: *mut c_void) -> CallbackFunctions {
+    // SAFETY: see `logger`; function pointers of the same size, ABI-compatible for these calls.
+    let l: Logger = unsafe { std::mem::transmute::<Logger6, Logger>(logger) };
+    CallbackFunctions {
+        logger: Some(l),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: env,
+    }
+}
+
+/// The loaded cdylib of the unpacked FMU and its description.
+#[derive(Debug)]
+pub struct Fmu {
+    lib: Library,
+    pub description: &'static Description,
+}
+
+impl Fmu {
+    /// The library of the FMU unpacked once per process (loaded once).
+    pub fn get() -> &'static Fmu {
+        static CELL: OnceLock<Fmu> = OnceLock::new();
+        CELL.get_or_init(|| {
+            let u = unpacked();
+            let path = u.library();
+            // SAFETY: our own cdylib; its initializers are Rust's defaults.
+            let lib = unsafe { Library::new(&path) }
+                .unwrap_or_else(|e| panic!("load {}: {e}", path.display()));
+            Fmu {
+                lib,
+                description: &u.description,
+            }
+        })
+    }
+
+    /// The FMI function `name`.
+    ///
+    /// # Safety
+    /// `T` must be the function type of that FMI 2.0 function.
+    pub unsafe fn f<T>(&self, name: &str) -> Symbol<'_, T> {
+        // SAFETY: the caller names the type of the function.
+        unsafe { self.lib.get(name.as_bytes()) }.unwrap_or_else(|e| panic!("{name}: {e}"))
+    }
+
+    /// Value reference of the variable `name`.
+    pub fn vr(&self, name: &str) -> u32 {
+        self.description.vr(name)
+    }
+
+    /// Raw `fmi2Instantiate` with the given arguments (NULL where `None`).
+    pub fn instantiate_raw(
+        &self,
+        name: Option<&CStr>,
+        kind: c_int,
+        guid: Option<&str>,
+        cb: Option<&CallbackFunctions>,
+    ) -> Component {
+        let guid = guid.map(|g| CString::new(g).unwrap());
+        // SAFETY: valid NUL-terminated strings or NULL; `cb` outlives the call (the layer
+        // copies the callbacks).
+        unsafe {
+            self.f::<Instantiate>("fmi2Instantiate")(
+                name.map_or(std::ptr::null(), |n| n.as_ptr()),
+                kind,
+                guid.as_ref().map_or(std::ptr::null(), |g| g.as_ptr()),
+                std::ptr::null(),
+                cb.map_or(std::ptr::null(), |c| c as *const _),
+                0,
+                0,
+            )
+        }
+    }
+
+    /// A fresh co-simulation instance with a recording logger.
+    pub fn instantiate(&self) -> Instance<'_> {
+        let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
+        let cb = Box::new(callbacks(&*log as *const Log as *mut c_void));
+        let c = self.instantiate_raw(
+            Some(c"e2e"),
+            CO_SIMULATION,
+            Some(&self.description.guid),
+            Some(&cb),
+        );
+        assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", log.lock());
+        Instance {
+            fmu: self,
+            c,
+            log,
+            _callbacks: cb,
+        }
+    }
+}
+
+/// A parameter value of any FMI type, set by name.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+/// One live instance, freed on drop.
+#[derive(Debug)]
+pub struct Instance<'a> {
+    pub fmu: &'a Fmu,
+    pub c: Component,
+    pub log: Box<Log>,
+    _callbacks: Box<CallbackFunctions>,
+}
+
+impl Instance<'_> {
+    pub fn call0(&self, name: &str) -> c_int {
+        // SAFETY: a live instance; `name` is a one-argument FMI function.
+        unsafe { self.fmu.f::<C0>(name)(self.c) }
+    }
+
+    pub fn setup(&self, start: f64, stop: Option<f64>) -> c_int {
+        // SAFETY: a live instance.
+        unsafe {
+            self.fmu.f::<Setup>("fmi2SetupExperiment")(
+                self.c,
+                0,
+                0.0,
+                start,
+                c_int::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    pub fn set_real(&self, vr: u32, x: f64) -> c_int {
+        // SAFETY: one-element arrays.
+        unsafe { self.fmu.f::<SetR>("fmi2SetReal")(self.c, &vr, 1, &x) }
+    }
+
+    pub fn get_real(&self, vr: u32) -> (c_int, f64) {
+        let mut x = f64::NAN;
+        // SAFETY: one-element arrays.
+        let s = unsafe { self.fmu.f::<GetR>("fmi2GetReal")(self.c, &vr, 1, &mut x) };
+        (s, x)
+    }
+
+    /// Reals of `vrs` into `out` (same length); the status.
+    pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> c_int {
+        assert_eq!(vrs.len(), out.len());
+        // SAFETY: arrays of `vrs.len()` elements.
+        unsafe {
+            self.fmu.f::<GetR>("fmi2GetReal")(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        }
+    }
+
+    pub fn set_integer(&self, vr: u32, x: i32) -> c_int {
+        // SAFETY: one-element arrays.
+        unsafe { self.fmu.f::<SetI>("fmi2SetInteger")(self.c, &vr, 1, &x) }
+    }
+
+    pub fn set_boolean(&self, vr: u32, x: bool) -> c_int {
+        let b = c_int::from(x);
+        // SAFETY: one-element arrays.
+        unsafe { self.fmu.f::<SetI>("fmi2SetBoolean")(self.c, &vr, 1, &b) }
+    }
+
+    pub fn set_string(&self, vr: u32, x: &str) -> c_int {
+        let s = CString::new(x).expect("no NUL in test strings");
+        // SAFETY: one-element arrays of a valid string.
+        unsafe { self.fmu.f::<SetS>("fmi2SetString")(self.c, &vr, 1, &s.as_ptr()) }
+    }
+
+    /// Sets the variable `name` to `value` with the setter of its type.
+    pub fn set(&self, name: &str, value: &Value) -> c_int {
+        let v = self
+            .fmu
+            .description
+            .var(name)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let vr = v.value_reference;
+        match (v.ty, value) {
+            (VarType::Real, Value::Real(x)) => self.set_real(vr, *x),
+            (VarType::Integer, Value::Integer(x)) => self.set_integer(vr, *x),
+            (VarType::Boolean, Value::Boolean(x)) => self.set_boolean(vr, *x),
+            (VarType::String, Value::String(x)) => self.set_string(vr, x),
+            (ty, value) => panic!("{name} is {ty:?}, not {value:?}"),
+        }
+    }
+
+    pub fn step(&self, t: f64, h: f64) -> c_int {
+        // SAFETY: a live instance.
+        unsafe { self.fmu.f::<DoStep>("fmi2DoStep")(self.c, t, h, 1) }
+    }
+
+    /// setupExperiment(start, stop), enterInitializationMode, the parameters, exit; asserts OK.
+    pub fn initialize(&self, start: f64, stop: Option<f64>, params: &[(&str, Value)]) {
+        assert_eq!(self.setup(start, stop), OK);
+        assert_eq!(self.call0("fmi2EnterInitializationMode"), OK);
+        for (name, value) in params {
+            assert_eq!(self.set(name, value), OK, "set {name} = {value:?}");
+        }
+        assert_eq!(
+            self.call0("fmi2ExitInitializationMode"),
+            OK,
+            "exit initialization: {:?}",
+            self.log.lock().unwrap()
+        );
+    }
+
+    pub fn get_state(&self) -> (c_int, FmuState) {
+        let mut s: FmuState = std::ptr::null_mut();
+        // SAFETY: a live instance; `s` is a valid slot.
+        let st = unsafe { self.fmu.f::<GetState>("fmi2GetFMUstate")(self.c, &mut s) };
+        (st, s)
+    }
+
+    pub fn set_state(&self, s: FmuState) -> c_int {
+        // SAFETY: a live instance; `s` came from this FMU (or is what the test probes).
+        unsafe { self.fmu.f::<SetState>("fmi2SetFMUstate")(self.c, s) }
+    }
+
+    pub fn free_state(&self, mut s: FmuState) -> c_int {
+        // SAFETY: `s` is a state of this instance, freed once.
+        unsafe { self.fmu.f::<GetState>("fmi2FreeFMUstate")(self.c, &mut s) }
+    }
+
+    /// The serialized bytes of state `s` (asserts OK).
+    pub fn serialize(&self, s: FmuState) -> Vec<u8> {
+        let mut n = 0usize;
+        // SAFETY: a live instance and state; a buffer of the size the FMU reported.
+        unsafe {
+            assert_eq!(
+                self.fmu.f::<StateSize>("fmi2SerializedFMUstateSize")(self.c, s, &mut n),
+                OK
+            );
+            let mut buf = vec![0u8; n];
+            assert_eq!(
+                self.fmu.f::<Serialize>("fmi2SerializeFMUstate")(
+                    self.c,
+                    s,
+                    buf.as_mut_ptr().cast(),
+                    n
+                ),
+                OK
+            );
+            buf
+        }
+    }
+
+    pub fn deserialize(&self, bytes: &[u8]) -> (c_int, FmuState) {
+        let mut s: FmuState = std::ptr::null_mut();
+        // SAFETY: a live instance; the buffer is valid for its length.
+        let st = unsafe {
+            self.fmu.f::<Deserialize>("fmi2DeSerializeFMUstate")(
+                self.c,
+                bytes.as_ptr().cast(),
+                bytes.len(),
+                &mut s,
+            )
+        };
+        (st, s)
+    }
+
+    /// The last logged message, asserted to be an error (status 3, category logStatusError).
+    pub fn last_error(&self) -> String {
+        let l = self.log.lock().unwrap();
+        let (s, cat, m) = l.last().cloned().expect("a logged message");
+        assert_eq!(s, ERROR, "{m}");
+        assert_eq!(cat, "logStatusError", "{m}");
+        m
+    }
+
+    /// Number of messages logged so far.
+    pub fn log_len(&self) -> usize {
+        self.log.lock().unwrap().len()
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: a live instance, freed once.
+        unsafe { self.fmu.f::<Free>("fmi2FreeInstance")(self.c) }
+    }
+}

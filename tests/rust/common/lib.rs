@@ -1,0 +1,135 @@
+//! Shared helpers of the end-to-end tests of the packaged `MovingCantileverBeam.fmu`:
+//! locating the archive the packaging tool wrote, unpacking it, reading the variable names,
+//! value references and GUID from its `modelDescription.xml` (so no test hard-codes a value
+//! reference), finding the Python that has fmpy, and calling the cdylib through its C ABI
+//! ([`abi`]).
+
+pub mod abi;
+pub mod description;
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+pub use description::{Description, VarType, Variable};
+
+/// The FMU under test (its modelIdentifier).
+pub const MODEL_IDENTIFIER: &str = "MovingCantileverBeam";
+
+/// Errors of the helpers, each carrying the offending path or value.
+#[derive(Debug, thiserror::Error)]
+pub enum E2eError {
+    #[error("{path} is missing: run `cargo run -p packaging --release` first (with the same CARGO_TARGET_DIR)")]
+    FmuMissing { path: PathBuf },
+    #[error("cannot read {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path} is not a zip archive: {source}")]
+    Zip {
+        path: PathBuf,
+        source: zip::result::ZipError,
+    },
+    #[error("modelDescription.xml: {0}")]
+    Xml(String),
+    #[error("no variable named {0:?} in modelDescription.xml")]
+    UnknownVariable(String),
+}
+
+/// The workspace root (parent of this crate's directory).
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("tests/ lives inside the workspace")
+        .to_path_buf()
+}
+
+/// The cargo target directory: `$CARGO_TARGET_DIR` (relative paths taken from the workspace
+/// root, as cargo does when run there), else `<workspace>/target`.
+pub fn target_dir() -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(d) if !d.is_empty() => workspace_root().join(d),
+        _ => workspace_root().join("target"),
+    }
+}
+
+/// `<target dir>/fmu/MovingCantileverBeam.fmu`, or an error telling how to build it.
+pub fn fmu_path() -> Result<PathBuf, E2eError> {
+    let path = target_dir()
+        .join("fmu")
+        .join(format!("{MODEL_IDENTIFIER}.fmu"));
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(E2eError::FmuMissing { path })
+    }
+}
+
+/// Extracts every entry of the archive at `fmu` below `dest`.
+pub fn unpack(fmu: &Path, dest: &Path) -> Result<(), E2eError> {
+    let file = std::fs::File::open(fmu).map_err(|source| E2eError::Io {
+        path: fmu.to_path_buf(),
+        source,
+    })?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|source| E2eError::Zip {
+        path: fmu.to_path_buf(),
+        source,
+    })?;
+    zip.extract(dest).map_err(|source| E2eError::Zip {
+        path: fmu.to_path_buf(),
+        source,
+    })
+}
+
+/// The FMU unpacked once per test process, with its parsed description.
+#[derive(Debug)]
+pub struct Unpacked {
+    /// Directory holding `modelDescription.xml`, `binaries/`, `documentation/`.
+    pub dir: PathBuf,
+    pub description: Description,
+}
+
+impl Unpacked {
+    /// Path of the Linux cdylib inside the unpacked FMU.
+    pub fn library(&self) -> PathBuf {
+        self.dir
+            .join("binaries")
+            .join("linux64")
+            .join(format!("{}.so", self.description.model_identifier))
+    }
+}
+
+/// Unpacks the FMU into `<target dir>/fmu-e2e/<pid>` on first use (panics with the reason,
+/// e.g. that the FMU has not been built).
+pub fn unpacked() -> &'static Unpacked {
+    static CELL: OnceLock<Unpacked> = OnceLock::new();
+    CELL.get_or_init(|| {
+        let fmu = fmu_path().unwrap_or_else(|e| panic!("{e}"));
+        let dir = target_dir()
+            .join("fmu-e2e")
+            .join(std::process::id().to_string());
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).expect("clear a stale unpack directory");
+        }
+        unpack(&fmu, &dir).unwrap_or_else(|e| panic!("{e}"));
+        let xml_path = dir.join("modelDescription.xml");
+        let xml = std::fs::read_to_string(&xml_path)
+            .unwrap_or_else(|e| panic!("{}: {e}", xml_path.display()));
+        let description = Description::parse(&xml).unwrap_or_else(|e| panic!("{e}"));
+        Unpacked { dir, description }
+    })
+}
+
+/// The Python interpreter with fmpy: `$FMPY_PYTHON`, else `<workspace>/.venv/bin/python`, else
+/// `/tmp/venvtest/bin/python`; `None` if none exists.
+pub fn python() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("FMPY_PYTHON").filter(|p| !p.is_empty()) {
+        return Some(PathBuf::from(p));
+    }
+    [
+        workspace_root().join(".venv/bin/python"),
+        PathBuf::from("/tmp/venvtest/bin/python"),
+    ]
+    .into_iter()
+    .find(|p| p.is_file())
+}
