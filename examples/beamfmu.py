@@ -6,6 +6,7 @@ Where the FMU is taken from, first match wins:
   3. <repository>/target/fmu/MovingCantileverBeam.fmu (what `make fmu` writes).
 """
 
+import math
 import os
 import pathlib
 import shutil
@@ -159,10 +160,14 @@ def omegas(params=None, count=5):
     return w
 
 
-def profile_function(expression):
-    """A numpy function of x for one of the FMU's profile strings (beam.rho, beam.EI), in the
-    FMU's expression syntax: numbers, + - * / ^, parentheses, exp sin cos sqrt, pi."""
+def profile_function(expression, scalar=False):
+    """A function of x for one of the FMU's profile strings (beam.rho, beam.EI), in the FMU's
+    expression syntax: numbers, + - * / ^, parentheses, exp sin cos sqrt, pi. numpy arrays in
+    and out, or (scalar=True) a plain float function, faster for ODE right-hand sides."""
     code = compile(expression.replace("^", "**"), "<profile>", "eval")
+    if scalar:
+        env = {"__builtins__": {}, "exp": math.exp, "sin": math.sin, "cos": math.cos, "sqrt": math.sqrt, "pi": math.pi}
+        return lambda x: float(eval(code, env, {"x": x}))
     env = {"__builtins__": {}, "exp": np.exp, "sin": np.sin, "cos": np.cos, "sqrt": np.sqrt, "pi": np.pi}
     return lambda x: np.broadcast_to(eval(code, env, {"x": x}), np.shape(x)).astype(float)
 
