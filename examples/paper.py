@@ -110,6 +110,7 @@ def parse(argv, example):
     p = argparse.ArgumentParser(description=f"The paper's Example {example} (Sec. 6.1) through MovingCantileverBeam.fmu")
     p.add_argument("--fd", action="store_true", help="model.discretization = fd (the paper's finite differences, step 1/600 m)")
     p.add_argument("--quick", action="store_true", help="coarser sampling (for the tests)")
+    p.add_argument("--modes", type=int, help="model.modes (default: the FMU's, 16)")
     return p.parse_args(argv)
 
 
@@ -118,7 +119,9 @@ def run(example, argv=None):
     cfg = EXAMPLES[example]
     disc = "fd" if args.fd else "fem"
     params = {"planner.y0": cfg["y0"], "planner.yT": cfg["yT"], "planner.T": T_MOVE, "model.discretization": disc}
-    tag = f"ex{example}_{disc}"
+    if args.modes is not None:
+        params["model.modes"] = args.modes
+    tag = f"ex{example}_{disc}" + ("" if args.modes is None else f"_{args.modes}modes")
     dt = 2e-3 if args.quick else 1e-3
     panels = 60 if args.quick else 300
 
@@ -127,6 +130,7 @@ def run(example, argv=None):
     rho = beamfmu.profile_function(probe.get_string("beam.rho"))
     ei = beamfmu.profile_function(probe.get_string("beam.EI"))
     omega1 = probe.get(["beam.omega1"])[0]
+    modes = probe.slave.getInteger([probe.vr("model.modes")])[0]
     probe.free()
     xs = np.linspace(0.0, length, 20001)
     rho_min, ei_min = float(rho(xs).min()), float(ei(xs).min())
@@ -155,6 +159,7 @@ def run(example, argv=None):
         "example": example,
         "discretization": disc,
         "omega1": float(omega1),
+        "modes": int(modes),
         "f53": f53,
         "f105": f105,
         "f53_half_panels": f53_half,
@@ -191,7 +196,7 @@ def print_table(r):
         ("||w_t(.,3)||_L2(0,L) (upper bound from beam.vibrationEnergy)", "m/s", p["wt_l2"], r["wt_l2_bound"]),
     ]
     print()
-    print(f"Example {r['example']}, model.discretization = {r['discretization']}")
+    print(f"Example {r['example']}, model.discretization = {r['discretization']}, model.modes = {r['modes']}")
     print(f"{'quantity':62s} {'unit':8s} {'paper':>10s} {'ours':>11s} {'ours/paper':>11s}")
     for name, unit, paper, ours in rows:
         print(f"{name:62s} {unit:8s} {'< %.2g' % paper:>10s} {ours:11.3e} {ours / paper:11.2e}")
@@ -246,8 +251,8 @@ def plot(example, tag, cfg, params, t, col, w, w_t, x, r, dt):
         a2.semilogy(tt, np.maximum(np.abs(curves[n] - curves[10]), 1e-18), color=c, ls=ls, label=f"$|f^{{{n}}} - f^{{10}}|$")
     a2.set_xlabel("t (s)")
     a2.set_ylabel("|difference| (m)")
-    a2.set_ylim(1e-18, 1e-1)
-    a2.legend(fontsize=8, ncol=3)
+    a2.set_ylim(1e-18, 1e3)
+    a2.legend(fontsize=8, ncol=3, loc="upper center")
     a2.grid(alpha=0.3)
     fig.tight_layout()
     paths.append(beamfmu.savefig(fig, f"{tag}_fig{fig_f}_fN.png"))
