@@ -211,6 +211,11 @@ def print_table(r):
     print("figures:")
     for f in r["figures"]:
         print(f"  {f}")
+    print(
+        f"Example {r['example']} ({r['discretization']}): ||f^5 - f^3|| = {r['f53']:.3e} (paper < {p['f53']:.0e}); "
+        f"at t = 3 s energy {r['energy_at_T']:.1e} J, ||w||_H2 <= {r['w_h2_bound']:.1e} m (paper < {p['w_h2']:.1e}); "
+        f"tip follows the plan to {r['tip_vs_plan_max']:.1e} m; figures in {beamfmu.OUT}/"
+    )
 
 
 def surface(ax, x, t, z, zlabel, title):
