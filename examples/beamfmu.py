@@ -6,6 +6,7 @@ Where the FMU is taken from, first match wins:
   3. <repository>/target/fmu/MovingCantileverBeam.fmu (what `make fmu` writes).
 """
 
+import atexit
 import math
 import os
 import pathlib
@@ -33,18 +34,13 @@ def fmu_path():
 class _Unpacked:
     """The FMU's model description and one extraction directory per process."""
 
-    def __init__(self):
-        path = fmu_path()
-        if not path.exists():
-            sys.exit(f"{path} not found: build it with `make fmu` (or set MCB_FMU)")
+    def __init__(self, path):
         self.path = path
         self.md = read_model_description(str(path))
         self.dir = tempfile.mkdtemp(prefix="mcb-examples-")
+        atexit.register(shutil.rmtree, self.dir, ignore_errors=True)
         extract(str(path), self.dir)
         self.vars = {v.name: v for v in self.md.modelVariables}
-
-    def __del__(self):
-        shutil.rmtree(self.dir, ignore_errors=True)
 
 
 _UNPACKED = None
@@ -53,7 +49,10 @@ _UNPACKED = None
 def unpacked():
     global _UNPACKED
     if _UNPACKED is None:
-        _UNPACKED = _Unpacked()
+        path = fmu_path()
+        if not path.exists():
+            sys.exit(f"{path} not found: build it with `make fmu` (or set MCB_FMU)")
+        _UNPACKED = _Unpacked(path)
     return _UNPACKED
 
 
