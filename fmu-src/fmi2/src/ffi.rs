@@ -13,25 +13,14 @@
 //! state pointers are NULL or were returned by this FMU for the same `M` and not freed.
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use std::any::Any;
 use std::ffi::{c_char, c_int, CStr};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::c_types::*;
 use crate::instance::{CallError, Instance, Snapshot};
 use crate::logger::{Category, Logger};
 use crate::model::Model;
+use crate::panic::catch;
 use crate::state_machine::Function;
-
-fn panic_message(payload: &(dyn Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic payload".to_owned()
-    }
-}
 
 /// The panic boundary and state check around one entry point: `name` is the C name for
 /// messages, `f` the function whose mask is checked, `body` the checked call.
@@ -48,7 +37,7 @@ pub fn guard<M: Model>(
         return Status::Error.as_c();
     }
     let ptr = c.cast::<Instance<M>>();
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    let result = catch(|| {
         // SAFETY: by the FMI contract `c` came from `instantiate::<M>` and is not freed; the
         // reference lives only inside this closure.
         let inst = unsafe { &mut *ptr };
@@ -56,7 +45,7 @@ pub fn guard<M: Model>(
         inst.logger
             .call(|| format!("{name} (t = {} s)", inst.time()));
         body(inst)
-    }));
+    });
     // SAFETY: as above; the closure's borrow has ended.
     let inst = unsafe { &mut *ptr };
     match result {
@@ -74,11 +63,10 @@ pub fn guard<M: Model>(
             inst.logger.log(status, category, &format!("{name}: {e}"));
             status.as_c()
         }
-        Err(payload) => {
+        Err(panic) => {
             inst.set_error_state();
             inst.logger.error(&format!(
-                "{name}: internal error (panic: {}); the instance is in the error state",
-                panic_message(payload.as_ref())
+                "{name}: internal error (panic: {panic}); the instance is in the error state"
             ));
             Status::Error.as_c()
         }
@@ -138,7 +126,7 @@ pub unsafe fn instantiate<M: Model>(
     _visible: Fmi2Boolean,
     logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    let result = catch(|| {
         if functions.is_null() {
             return std::ptr::null_mut();
         }
@@ -191,7 +179,7 @@ pub unsafe fn instantiate<M: Model>(
         }
         let inst = Box::new(Instance::<M>::new(logger, expected));
         Box::into_raw(inst).cast()
-    }));
+    });
     result.unwrap_or(std::ptr::null_mut())
 }
 
@@ -202,7 +190,7 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
     }
     // SAFETY: `c` came from `instantiate::<M>` and is freed exactly once (FMI contract).
     let inst = unsafe { Box::from_raw(c.cast::<Instance<M>>()) };
-    let _ = catch_unwind(AssertUnwindSafe(move || drop(inst)));
+    let _ = catch(move || drop(inst));
 }
 
 /// `fmi2SetDebugLogging`.

@@ -18,6 +18,7 @@ pub mod guid;
 pub mod instance;
 pub mod logger;
 pub mod model;
+pub mod panic;
 pub mod state_machine;
 pub mod variables;
 
