@@ -17,7 +17,10 @@ CONTRACT = [
     "ff.position", "ff.velocity", "ff.acceleration", "ff.tipPosition", "ff.tipRotation",
     "tip.position", "tip.velocity", "tip.rotation", "base.force", "base.moment",
     "beam.vibrationEnergy", "probe.x", "probe.w",
-] + [f"shape.w{i}" for i in range(11)] + [f"beam.omega{i}" for i in range(1, 6)]
+    "beam.normH2", "beam.velocityNormL2",
+] + [f"shape.w{i}" for i in range(11)] + [f"shape.v{i}" for i in range(11)] + [
+    f"beam.omega{i}" for i in range(1, 6)
+]
 
 
 def test_validates(beam_fmu):
@@ -35,7 +38,7 @@ def test_contract_variables_present(beam_md):
 def test_default_experiment_moves_tip_and_rests(beam_fmu):
     res = simulate_fmu(
         str(beam_fmu),
-        output=["tip.position", "beam.vibrationEnergy", "drive.position"],
+        output=["tip.position", "beam.vibrationEnergy", "beam.normH2", "beam.velocityNormL2"],
         output_interval=0.001,
     )
     t = res["time"]
@@ -46,6 +49,11 @@ def test_default_experiment_moves_tip_and_rests(beam_fmu):
     print(f"vibration energy after the move: {energy_after:.3e} J")
     assert energy_after < 1e-12
     assert np.max(res["beam.vibrationEnergy"]) > 1e-6  # the beam did vibrate during the move
+    at3 = np.argmin(np.abs(t - 3.0))
+    h2, l2 = res["beam.normH2"][at3], res["beam.velocityNormL2"][at3]
+    print(f"||w(.,3)||_H2 = {h2:.2e} (paper 4.1e-3), ||w_t(.,3)||_L2 = {l2:.2e} (paper 8.1e-4)")
+    assert res["beam.normH2"][0] == pytest.approx(0.3 * np.sqrt(0.5), rel=1e-12)  # w = 0.3 on [0, 0.5]
+    assert h2 < 1e-10 and l2 < 1e-10
 
 
 def run(md, unzip_dir, stop=3.5, h=1e-3, names=("tip.position",), **params):

@@ -2,7 +2,7 @@
 //! initialization, the modal state, and the outputs computed from them.
 
 use crate::params::Params;
-use crate::variables::{Output, OMEGAS, OUTPUTS, PAPER_FD_STEP, SHAPE_INTERVALS};
+use crate::variables::{Output, OMEGAS, OUTPUTS, PAPER_FD_STEP, SHAPE_INTERVALS, SHAPE_V0};
 use beam::{
     BeamError, BeamProperties, Cart, Discretization, ModalState, Plant, PlantConfig, Sensor,
     Stepper, CART_DERIVATIVES,
@@ -370,8 +370,12 @@ impl Sim {
         out[Output::BaseMoment as usize] = plant.base_moment(st, &cart);
         out[Output::VibrationEnergy as usize] = plant.vibration_energy(st);
         out[Output::ProbeW as usize] = self.probe.w(st, &cart);
+        let norms = plant.norms(st, &cart);
+        out[Output::NormH2 as usize] = norms.w_h2;
+        out[Output::VelocityNormL2 as usize] = norms.wt_l2;
         for (i, s) in self.shape.iter().enumerate() {
             out[Output::Shape0 as usize + i] = s.w(st, &cart);
+            out[SHAPE_V0 + i] = s.w_t(st, &cart);
         }
     }
 

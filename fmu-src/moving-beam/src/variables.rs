@@ -58,14 +58,18 @@ pub enum Output {
     BaseMoment,
     VibrationEnergy,
     ProbeW,
-    /// `shape.w0`; `shape.wI` is `Shape0 as usize + I`.
+    NormH2,
+    VelocityNormL2,
+    /// `shape.w0`; `shape.wI` is `Shape0 as usize + I`; `shape.vI` is [`SHAPE_V0`]` + I`.
     Shape0,
 }
 
 /// Points of the `shape.w*` outputs: `x = i L / SHAPE_INTERVALS`, `i = 0 ..= SHAPE_INTERVALS`.
 pub const SHAPE_INTERVALS: usize = 10;
+/// Output index of `shape.v0` (velocities at the shape points follow the displacements).
+pub const SHAPE_V0: usize = Output::Shape0 as usize + SHAPE_INTERVALS + 1;
 /// Number of Real outputs.
-pub const OUTPUTS: usize = Output::Shape0 as usize + SHAPE_INTERVALS + 1;
+pub const OUTPUTS: usize = SHAPE_V0 + SHAPE_INTERVALS + 1;
 /// Number of `beam.omegaK` calculated parameters.
 pub const OMEGAS: usize = 5;
 
@@ -151,6 +155,19 @@ const fn shape(name: &'static str, i: u32, description: &'static str) -> Variabl
     }
 }
 
+const fn shape_v(name: &'static str, i: u32, description: &'static str) -> Variable {
+    Variable {
+        name,
+        value_reference: vr::OUTPUT_BASE + SHAPE_V0 as u32 + i,
+        description,
+        causality: C::Output,
+        variability: V::Continuous,
+        initial: Some(Initial::Calculated),
+        kind: Kind::real(None, Some("m/s")),
+        dependencies: VEL,
+    }
+}
+
 const fn omega(name: &'static str, k: u32, description: &'static str) -> Variable {
     Variable {
         name,
@@ -170,7 +187,10 @@ pub const AUTO_ELEMENTS: i32 = 0;
 /// The paper's finite-difference grid step (Sec. 6.1), m.
 pub const PAPER_FD_STEP: f64 = 1.0 / 600.0;
 
-static VARIABLES: [Variable; 53] = [
+/// Inputs the norms depend on.
+const ALL: &[u32] = &[vr::CART_POSITION, vr::CART_VELOCITY, vr::CART_ACCELERATION];
+
+static VARIABLES: [Variable; 66] = [
     param("beam.L", vr::L, "Beam length L", real(0.5, "m")),
     param("beam.tipMass", vr::TIP_MASS, "Tip mass m at x = 0", real(0.4, "kg")),
     param("beam.tipInertia", vr::TIP_INERTIA, "Rotary inertia J of the tip mass", real(1.86e-4, "kg.m2")),
@@ -208,6 +228,14 @@ static VARIABLES: [Variable; 53] = [
     output("base.moment", Output::BaseMoment, "Bending moment EI w_xx at the clamp", "N.m", ACC),
     output("beam.vibrationEnergy", Output::VibrationEnergy, "Energy of the motion relative to the cart", "J", NONE),
     output("probe.w", Output::ProbeW, "Displacement w(probe.x, t)", "m", POS_ACC),
+    Variable {
+        kind: Kind::real(None, None),
+        ..output("beam.normH2", Output::NormH2, "H2(0, L) norm of w(., t): sqrt(int w^2 + w_x^2 + w_xx^2 dx) in SI units (the paper's residual measure)", "m", ALL)
+    },
+    Variable {
+        kind: Kind::real(None, None),
+        ..output("beam.velocityNormL2", Output::VelocityNormL2, "L2(0, L) norm of w_t(., t): sqrt(int w_t^2 dx) in SI units (the paper's residual measure)", "m/s", ALL)
+    },
     shape("shape.w0", 0, "w at x = 0 (tip)"),
     shape("shape.w1", 1, "w at x = L/10"),
     shape("shape.w2", 2, "w at x = 2L/10"),
@@ -219,6 +247,17 @@ static VARIABLES: [Variable; 53] = [
     shape("shape.w8", 8, "w at x = 8L/10"),
     shape("shape.w9", 9, "w at x = 9L/10"),
     shape("shape.w10", 10, "w at x = L (clamp)"),
+    shape_v("shape.v0", 0, "w_t at x = 0 (tip)"),
+    shape_v("shape.v1", 1, "w_t at x = L/10"),
+    shape_v("shape.v2", 2, "w_t at x = 2L/10"),
+    shape_v("shape.v3", 3, "w_t at x = 3L/10"),
+    shape_v("shape.v4", 4, "w_t at x = 4L/10"),
+    shape_v("shape.v5", 5, "w_t at x = 5L/10"),
+    shape_v("shape.v6", 6, "w_t at x = 6L/10"),
+    shape_v("shape.v7", 7, "w_t at x = 7L/10"),
+    shape_v("shape.v8", 8, "w_t at x = 8L/10"),
+    shape_v("shape.v9", 9, "w_t at x = 9L/10"),
+    shape_v("shape.v10", 10, "w_t at x = L (clamp)"),
     omega("beam.omega1", 1, "First natural frequency of the clamped beam"),
     omega("beam.omega2", 2, "Second natural frequency of the clamped beam"),
     omega("beam.omega3", 3, "Third natural frequency of the clamped beam"),
