@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 CARGO ?= cargo
 FMU := target/fmu/MovingCantileverBeam.fmu
 
-.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench clean
+.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench examples clean
 
 sysdeps:
 	@bash .ci/sysdeps.sh
@@ -39,6 +39,13 @@ demo: sysdeps venv fmu
 
 bench:
 	$(CARGO) bench --workspace
+
+# Every example script (figures in out/); docs/RESULTS.md says which figures it embeds.
+examples: venv fmu
+	for a in "" --fd; do $(PY) examples/paper_example1.py $$a && $(PY) examples/paper_example2.py $$a || exit 1; done
+	$(PY) examples/approximate_controllability.py
+	$(PY) examples/drive_table.py
+	$(PY) examples/eigenfrequencies.py
 
 clean:
 	rm -rf target out $(VENV)
