@@ -363,6 +363,54 @@ fn bad_parameters_are_refused_with_the_parameters_name() {
     refused_at_initialization(&[("probe.x", real(0.7))], "probe.x");
 }
 
+/// Runs `fmu-run` (this crate's binary) with `args` in a child process limited to 2 GB of
+/// address space; returns (survived, stdout, stderr).
+fn child(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 2000000; exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_fmu-run"))
+        .args(args)
+        .output()
+        .expect("spawn fmu-run");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn child_process_harness_reports_a_good_run() {
+    let (alive, stdout, stderr) = child(&["planner.T=1.5", "--steps", "5"]);
+    assert!(alive, "{stdout}{stderr}");
+    assert!(stdout.contains("exitInitializationMode: 0"), "{stdout}");
+    assert!(stdout.contains("steps done: t = 0.005"), "{stdout}");
+}
+
+/// Known bug (found by the call fuzz, `call_fuzz.rs` seeds 1 and 2): `model.elements` has no
+/// upper bound, and the dense matrices of a fine discretization are allocated at exit of
+/// initialization (or when a state carrying such parameters is deserialized). A failed
+/// allocation aborts the host process: 100,000 fd intervals ask for 80 GB. The FMU must refuse
+/// such values with an error naming `model.elements`.
+#[test]
+#[ignore = "known bug: unbounded model.elements aborts the host (allocation failure); run with --ignored"]
+fn huge_discretizations_are_refused_not_an_abort() {
+    for args in [
+        ["model.discretization=fd", "model.elements=100000"],
+        ["model.discretization=fem", "model.elements=3000"],
+        ["model.discretization=fem", "model.elements=2147483647"],
+    ] {
+        let (alive, stdout, stderr) = child(&[args[0], args[1], "--steps", "1"]);
+        let tail: String = stderr.lines().take(3).collect::<Vec<_>>().join("\n");
+        assert!(alive, "{args:?}: the host process died: {tail}");
+        assert!(
+            stdout.contains("exitInitializationMode: 3") && stdout.contains("model.elements"),
+            "{args:?}: {stdout}"
+        );
+    }
+}
+
 #[test]
 fn nan_and_infinite_values_are_refused() {
     let f = fmu();

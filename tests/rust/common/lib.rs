@@ -99,15 +99,15 @@ impl Unpacked {
     }
 }
 
-/// Unpacks the FMU into `<target dir>/fmu-e2e/<pid>` on first use (panics with the reason,
+/// Unpacks the FMU into `<target dir>/fmu-e2e/unpacked-<pid>` on first use (panics with the reason,
 /// e.g. that the FMU has not been built).
 pub fn unpacked() -> &'static Unpacked {
     static CELL: OnceLock<Unpacked> = OnceLock::new();
     CELL.get_or_init(|| {
         let fmu = fmu_path().unwrap_or_else(|e| panic!("{e}"));
-        let dir = target_dir()
-            .join("fmu-e2e")
-            .join(std::process::id().to_string());
+        let scratch = target_dir().join("fmu-e2e");
+        remove_stale_unpacks(&scratch);
+        let dir = scratch.join(format!("unpacked-{}", std::process::id()));
         if dir.exists() {
             std::fs::remove_dir_all(&dir).expect("clear a stale unpack directory");
         }
@@ -118,6 +118,24 @@ pub fn unpacked() -> &'static Unpacked {
         let description = Description::parse(&xml).unwrap_or_else(|e| panic!("{e}"));
         Unpacked { dir, description }
     })
+}
+
+/// Removes the `unpacked-<pid>` directories of test processes that have exited (statics are
+/// never dropped, so each process leaves its copy behind; Linux: liveness from `/proc`).
+fn remove_stale_unpacks(scratch: &Path) {
+    let Ok(entries) = std::fs::read_dir(scratch) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(pid) = name.to_str().and_then(|n| n.strip_prefix("unpacked-")) else {
+            continue;
+        };
+        if !Path::new("/proc").join(pid).exists() {
+            // Another process may be removing it at the same time: ignore failures.
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
 }
 
 /// The Python interpreter with fmpy: `$FMPY_PYTHON`, else `<workspace>/.venv/bin/python`, else

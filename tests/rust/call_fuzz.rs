@@ -1,0 +1,944 @@
+//! Call-sequence fuzzing of the packaged cdylib through its C ABI (issue 7, first bullet):
+//! proptest generates random sequences of FMI calls on two instance slots, with random value
+//! references (known and unknown), values (NaN, infinities, extremes, good and bad
+//! expressions), step sizes, communication points, FMU states, corrupted serialized states,
+//! NULL pointers and length 0.
+//!
+//! Checked after every call, against an oracle written here from the FMI 2.0 standard:
+//! - the status is one of OK, Warning, Discard, Error (never Fatal, Pending or garbage), and the
+//!   process is alive;
+//! - every Error comes with a logged message of category logStatusError;
+//! - calls the standard forbids return Error: NULL arrays with nvr > 0, unknown value
+//!   references, NaN reals, setting an output, doStep outside stepComplete or with h <= 0,
+//!   non-finite or at a wrong communication point, enter/exit initialization out of order,
+//!   a truncated serialized state;
+//! - every Real a successful getter returns is finite.
+//!
+//! Resealed bit-flipped bodies (valid checksum, corrupted payload) are off by default while the
+//! unbounded-`model.elements` bug stands; `FMU_FUZZ_RESEALED=1` turns them on.
+//!
+//! Size: about `FMU_FUZZ_CALLS` FMI calls in total (default 20,000, the `make test` run); the
+//! generator is seeded with `FMU_FUZZ_SEED` (default 0, so a run is reproducible). The long run:
+//! `FMU_FUZZ_CALLS=1000000 FMU_FUZZ_SEED=1 cargo test -p fmu-e2e --release --test call_fuzz -- --nocapture`.
+
+use std::ffi::{c_int, CStr, CString};
+use std::ptr::{null, null_mut};
+
+use fmu_e2e::abi::*;
+use fmu_e2e::{VarType, Variable};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use sha2::{Digest, Sha256};
+
+/// Calls in one generated sequence (at most; a few ops make two or three calls).
+const OPS_PER_CASE: usize = 120;
+
+fn total_calls() -> usize {
+    std::env::var("FMU_FUZZ_CALLS")
+        .ok()
+        .map(|s| {
+            s.parse()
+                .unwrap_or_else(|e| panic!("FMU_FUZZ_CALLS={s:?}: {e}"))
+        })
+        .unwrap_or(20_000)
+}
+
+/// Whether to deserialize validly sealed envelopes around bit-flipped bodies
+/// (`FMU_FUZZ_RESEALED=1`). Off by default while a known bug stands: a flipped bit in the
+/// serialized `model.elements` asks the rebuild for gigabytes and the failed allocation aborts
+/// the process (see `c_abi.rs`, `huge_discretizations_are_refused_not_an_abort`).
+fn resealed_bodies() -> bool {
+    std::env::var("FMU_FUZZ_RESEALED").is_ok_and(|v| v == "1")
+}
+
+/// One generated FMI call; selectors are resolved against the model description at run time.
+#[derive(Debug, Clone)]
+enum Op {
+    Setup {
+        start: u8,
+        stop: u8,
+    },
+    EnterInit,
+    ExitInit,
+    Terminate,
+    Reset,
+    CancelStep,
+    FreeAndInstantiate,
+    Set {
+        ty: u8,
+        vrs: Vec<u16>,
+        vals: Vec<u16>,
+        null_vr: bool,
+        null_val: bool,
+    },
+    Get {
+        ty: u8,
+        vrs: Vec<u16>,
+        null_vr: bool,
+        null_val: bool,
+    },
+    DoStep {
+        at: u8,
+        h: u8,
+    },
+    /// `n` steps of 1 ms from the current communication point.
+    Burst(u8),
+    /// setupExperiment, enterInitializationMode, exitInitializationMode with the values set so far.
+    Lifecycle,
+    GetState,
+    SetState(u8),
+    FreeState(u8),
+    Serialize(u8),
+    Deserialize {
+        blob: u8,
+        mutation: u8,
+        at: u16,
+    },
+    InputDerivative {
+        order: i8,
+        val: u16,
+        null_order: bool,
+    },
+    OutputDerivative {
+        vr: u16,
+        order: i8,
+    },
+    Status {
+        kind: u8,
+    },
+}
+
+fn op() -> impl Strategy<Value = (bool, Op)> {
+    let vrs = prop::collection::vec(any::<u16>(), 0..3);
+    let op = prop_oneof![
+        1 => (any::<u8>(), any::<u8>()).prop_map(|(start, stop)| Op::Setup { start, stop }),
+        3 => Just(Op::EnterInit),
+        3 => Just(Op::ExitInit),
+        6 => any::<u8>().prop_map(|n| Op::Burst(n % 25 + 1)),
+        3 => Just(Op::Lifecycle),
+        1 => Just(Op::Terminate),
+        1 => Just(Op::Reset),
+        1 => Just(Op::CancelStep),
+        1 => Just(Op::FreeAndInstantiate),
+        12 => (0u8..4, vrs.clone(), prop::collection::vec(any::<u16>(), 3), prop::bool::weighted(0.05), prop::bool::weighted(0.05))
+            .prop_map(|(ty, vrs, vals, null_vr, null_val)| Op::Set { ty, vrs, vals, null_vr, null_val }),
+        8 => (0u8..4, vrs, prop::bool::weighted(0.05), prop::bool::weighted(0.05))
+            .prop_map(|(ty, vrs, null_vr, null_val)| Op::Get { ty, vrs, null_vr, null_val }),
+        14 => (any::<u8>(), any::<u8>()).prop_map(|(at, h)| Op::DoStep { at, h }),
+        2 => Just(Op::GetState),
+        2 => any::<u8>().prop_map(Op::SetState),
+        1 => any::<u8>().prop_map(Op::FreeState),
+        2 => any::<u8>().prop_map(Op::Serialize),
+        3 => (any::<u8>(), any::<u8>(), any::<u16>())
+            .prop_map(|(blob, mutation, at)| Op::Deserialize { blob, mutation, at }),
+        2 => (-1i8..4, any::<u16>(), prop::bool::weighted(0.05))
+            .prop_map(|(order, val, null_order)| Op::InputDerivative { order, val, null_order }),
+        2 => (any::<u16>(), -1i8..4).prop_map(|(vr, order)| Op::OutputDerivative { vr, order }),
+        1 => any::<u8>().prop_map(|kind| Op::Status { kind }),
+    ];
+    (any::<bool>(), op)
+}
+
+const REALS: [f64; 16] = [
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    0.0,
+    -0.0,
+    -1.0,
+    1e-300,
+    0.01,
+    0.1,
+    0.25,
+    0.5,
+    1.0,
+    1.5,
+    1.95,
+    1e300,
+    -1e300,
+];
+
+/// Integer pools per variable; `model.elements` and `model.degree` stay small here because
+/// tens of thousands of elements make the build allocate gigabytes (reported separately).
+fn integer_pool(name: &str) -> &'static [i32] {
+    match name {
+        "model.elements" => &[-1, 0, 1, 2, 4, 8],
+        "model.degree" => &[-1, 0, 2, 3, 8, 32, 81],
+        "model.modes" => &[-1, 0, 1, 4, 16, 1000, i32::MAX],
+        "planner.N" => &[-1, 0, 1, 10, 40, 41, i32::MIN],
+        _ => &[i32::MIN, -1, 0, 1, 7, i32::MAX],
+    }
+}
+
+const STRINGS: [&str; 16] = [
+    "0.11*(1+3*x)",
+    "0.29*(1+3*x)",
+    "0.11*(1+3*",
+    "",
+    "x/0",
+    "sqrt(-1)",
+    "exp(1000)",
+    "%s%n%p",
+    "fem",
+    "fd",
+    "0.3",
+    "1 + 10*t^2*exp(-2*t)",
+    "0.5*sin(t)",
+    "1e308*10",
+    "0.2 + x",
+    "((((((((((((((((((((x))))))))))))))))))))",
+];
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    Instantiated,
+    Init,
+    Step,
+    Terminated,
+    /// After a refused or failed call whose effect the oracle does not model.
+    Unknown,
+}
+
+struct Slot<'a> {
+    inst: Instance<'a>,
+    phase: Phase,
+    /// The communication point the instance is at, as far as the oracle knows.
+    time: f64,
+    stop: Option<f64>,
+    states: Vec<(FmuState, f64)>,
+}
+
+struct Harness<'a> {
+    fmu: &'a Fmu,
+    vars: Vec<Variable>,
+    slots: [Slot<'a>; 2],
+    blobs: Vec<Vec<u8>>,
+    calls: usize,
+    stats: Stats,
+}
+
+/// What a run exercised (printed, and checked so the fuzz cannot silently degrade into
+/// sequences that are all refused).
+#[derive(Debug, Default, Clone, Copy)]
+struct Stats {
+    ok: usize,
+    errors: usize,
+    steps_ok: usize,
+    inits_ok: usize,
+    deserialized_ok: usize,
+    mutated_refused: usize,
+}
+
+impl Stats {
+    fn add(&mut self, o: &Stats) {
+        self.ok += o.ok;
+        self.errors += o.errors;
+        self.steps_ok += o.steps_ok;
+        self.inits_ok += o.inits_ok;
+        self.deserialized_ok += o.deserialized_ok;
+        self.mutated_refused += o.mutated_refused;
+    }
+}
+
+fn new_slot(fmu: &Fmu) -> Slot<'_> {
+    Slot {
+        inst: fmu.instantiate(),
+        phase: Phase::Instantiated,
+        time: 0.0,
+        stop: None,
+        states: Vec::new(),
+    }
+}
+
+/// An envelope (fmi2's layout) written here: for foreign-GUID and resealed-body blobs.
+fn seal(guid: &str, body: &[u8]) -> Vec<u8> {
+    let mut out = b"RSFMI2ST".to_vec();
+    out.extend_from_slice(&1u32.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(guid.as_bytes());
+    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    out.extend_from_slice(body);
+    let sum = Sha256::digest(&out);
+    out.extend_from_slice(&sum);
+    out
+}
+
+fn body(blob: &[u8]) -> &[u8] {
+    let gl = u32::from_le_bytes(blob[12..16].try_into().unwrap()) as usize;
+    &blob[24 + gl..blob.len() - 32]
+}
+
+impl<'a> Harness<'a> {
+    fn new(fmu: &'a Fmu) -> Self {
+        Harness {
+            fmu,
+            vars: fmu.description.variables.clone(),
+            slots: [new_slot(fmu), new_slot(fmu)],
+            blobs: Vec::new(),
+            calls: 0,
+            stats: Stats::default(),
+        }
+    }
+
+    /// A value reference: mostly a known one, sometimes unknown.
+    fn vr(&self, sel: u16) -> (u32, Option<&Variable>) {
+        let n = self.vars.len();
+        match sel as usize % (n + 3) {
+            i if i < n => (self.vars[i].value_reference, Some(&self.vars[i])),
+            i if i == n => (9999, None),
+            i if i == n + 1 => (u32::MAX, None),
+            _ => (
+                1 + self
+                    .vars
+                    .iter()
+                    .map(|v| v.value_reference)
+                    .max()
+                    .unwrap_or(0),
+                None,
+            ),
+        }
+    }
+
+    /// Checks a status against the oracle: valid code, error logged, `must_fail` honoured.
+    fn check(
+        &mut self,
+        s: usize,
+        status: c_int,
+        before: usize,
+        must_fail: Option<&str>,
+        what: &str,
+    ) {
+        self.calls += 1;
+        match status {
+            OK => self.stats.ok += 1,
+            ERROR => self.stats.errors += 1,
+            _ => {}
+        }
+        assert!(
+            matches!(status, OK | WARNING | DISCARD | ERROR),
+            "{what}: status {status}"
+        );
+        let inst = &self.slots[s].inst;
+        if status == ERROR {
+            let log = inst.log.lock().unwrap();
+            assert!(
+                log.len() > before
+                    && log[before..]
+                        .iter()
+                        .any(|(st, cat, _)| *st == ERROR && cat == "logStatusError"),
+                "{what}: fmi2Error without a logged error message"
+            );
+        }
+        if let Some(why) = must_fail {
+            assert_eq!(status, ERROR, "{what}: must be refused ({why})");
+        }
+    }
+
+    fn run(&mut self, ops: &[(bool, Op)]) {
+        for (second, op) in ops {
+            self.apply(usize::from(*second), op);
+        }
+        for s in 0..2 {
+            let slot = &mut self.slots[s];
+            for (st, _) in std::mem::take(&mut slot.states) {
+                assert_eq!(slot.inst.free_state(st), OK);
+            }
+        }
+    }
+
+    fn apply(&mut self, s: usize, op: &Op) {
+        let fmu = self.fmu;
+        let before = self.slots[s].inst.log_len();
+        let c = self.slots[s].inst.c;
+        let phase = self.slots[s].phase;
+        let known = phase != Phase::Unknown;
+        // SAFETY (all calls below): `c` is a live instance of this FMU; every array passed is
+        // valid for the length passed, or NULL where the test probes the layer's checks.
+        unsafe {
+            match op {
+                Op::Setup { start, stop } => {
+                    let start = [0.0, 0.0, 1.0, -1.0, f64::NAN][*start as usize % 5];
+                    let stop = [None, Some(4.0), Some(0.5), Some(start - 1.0)][*stop as usize % 4];
+                    let st = fmu.f::<Setup>("fmi2SetupExperiment")(
+                        c,
+                        0,
+                        0.0,
+                        start,
+                        c_int::from(stop.is_some()),
+                        stop.unwrap_or(0.0),
+                    );
+                    let must = (known && phase != Phase::Instantiated)
+                        .then_some("only in the instantiated state");
+                    self.check(s, st, before, must, "fmi2SetupExperiment");
+                    if st == OK {
+                        self.slots[s].time = start;
+                        self.slots[s].stop = stop;
+                    }
+                }
+                Op::EnterInit => {
+                    let st = self.slots[s].inst.call0("fmi2EnterInitializationMode");
+                    let must = (known && phase != Phase::Instantiated).then_some("out of order");
+                    self.check(s, st, before, must, "fmi2EnterInitializationMode");
+                    if st == OK {
+                        self.slots[s].phase = Phase::Init;
+                    }
+                }
+                Op::ExitInit => {
+                    let st = self.slots[s].inst.call0("fmi2ExitInitializationMode");
+                    let must = (known && phase != Phase::Init).then_some("out of order");
+                    self.check(s, st, before, must, "fmi2ExitInitializationMode");
+                    self.stats.inits_ok += usize::from(st == OK);
+                    self.slots[s].phase = match st {
+                        OK => Phase::Step,
+                        _ if phase == Phase::Init => Phase::Unknown,
+                        _ => phase,
+                    };
+                }
+                Op::Terminate => {
+                    let st = self.slots[s].inst.call0("fmi2Terminate");
+                    self.check(s, st, before, None, "fmi2Terminate");
+                    if st == OK {
+                        self.slots[s].phase = Phase::Terminated;
+                    }
+                }
+                Op::Reset => {
+                    let st = self.slots[s].inst.call0("fmi2Reset");
+                    self.check(s, st, before, None, "fmi2Reset");
+                    if st == OK {
+                        let slot = &mut self.slots[s];
+                        slot.phase = Phase::Instantiated;
+                        slot.time = 0.0;
+                        slot.stop = None;
+                    }
+                }
+                Op::CancelStep => {
+                    let st = self.slots[s].inst.call0("fmi2CancelStep");
+                    // doStep is synchronous: there is never a pending step to cancel.
+                    self.check(
+                        s,
+                        st,
+                        before,
+                        Some("no asynchronous step"),
+                        "fmi2CancelStep",
+                    );
+                }
+                Op::FreeAndInstantiate => {
+                    let slot = &mut self.slots[s];
+                    for (st, _) in std::mem::take(&mut slot.states) {
+                        assert_eq!(slot.inst.free_state(st), OK);
+                    }
+                    self.slots[s] = new_slot(fmu);
+                    self.calls += 2;
+                }
+                Op::Set {
+                    ty,
+                    vrs,
+                    vals,
+                    null_vr,
+                    null_val,
+                } => self.set(s, *ty, vrs, vals, *null_vr, *null_val, before),
+                Op::Get {
+                    ty,
+                    vrs,
+                    null_vr,
+                    null_val,
+                } => self.get(s, *ty, vrs, *null_vr, *null_val, before),
+                Op::DoStep { at, h } => {
+                    let slot = &self.slots[s];
+                    let t = match at % 8 {
+                        0 => slot.time + 0.5,
+                        1 => f64::NAN,
+                        _ => slot.time,
+                    };
+                    let hs = [
+                        1e-3,
+                        1e-3,
+                        1e-3,
+                        1e-4,
+                        0.05,
+                        0.3,
+                        1e-12,
+                        0.0,
+                        -1e-3,
+                        f64::NAN,
+                        f64::INFINITY,
+                    ];
+                    let hv = hs[*h as usize % hs.len()];
+                    let st = fmu.f::<DoStep>("fmi2DoStep")(c, t, hv, 1);
+                    let must = if !(hv > 0.0 && hv.is_finite()) {
+                        Some("h must be finite and > 0")
+                    } else if !t.is_finite() {
+                        Some("non-finite communication point")
+                    } else if known && phase != Phase::Step {
+                        Some("only in stepComplete")
+                    } else if known && (t - slot.time).abs() > 1e-6 {
+                        Some("wrong communication point")
+                    } else {
+                        None
+                    };
+                    self.check(s, st, before, must, "fmi2DoStep");
+                    self.stats.steps_ok += usize::from(st == OK);
+                    let slot = &mut self.slots[s];
+                    if st == OK {
+                        slot.phase = Phase::Step;
+                        slot.time = t + hv;
+                    } else if must.is_none() {
+                        // A legal-looking step refused (stop time) or failed (model error).
+                        if !slot.stop.is_some_and(|stop| t + hv > stop) {
+                            slot.phase = Phase::Unknown;
+                        }
+                    }
+                }
+                Op::Burst(n) => {
+                    for _ in 0..*n {
+                        self.apply(s, &Op::DoStep { at: 2, h: 0 });
+                    }
+                }
+                Op::Lifecycle => {
+                    self.apply(s, &Op::Setup { start: 0, stop: 0 });
+                    self.apply(s, &Op::EnterInit);
+                    self.apply(s, &Op::ExitInit);
+                }
+                Op::GetState => {
+                    let (st, state) = self.slots[s].inst.get_state();
+                    self.check(s, st, before, None, "fmi2GetFMUstate");
+                    if st == OK {
+                        assert!(!state.is_null());
+                        let t = self.slots[s].time;
+                        self.slots[s].states.push((state, t));
+                    }
+                }
+                Op::SetState(i) => {
+                    // A state of either slot: states belong to the FMU, not the instance.
+                    let other = &self.slots[usize::from(i % 2 == 1) ^ s];
+                    let Some(&(state, t)) = other
+                        .states
+                        .get(*i as usize / 2 % other.states.len().max(1))
+                    else {
+                        return;
+                    };
+                    let st = self.slots[s].inst.set_state(state);
+                    self.check(s, st, before, None, "fmi2SetFMUstate");
+                    if st == OK {
+                        let slot = &mut self.slots[s];
+                        slot.phase = Phase::Unknown;
+                        slot.time = t;
+                    }
+                }
+                Op::FreeState(i) => {
+                    let slot = &mut self.slots[s];
+                    if slot.states.is_empty() {
+                        let mut n: FmuState = null_mut();
+                        let st = fmu.f::<GetState>("fmi2FreeFMUstate")(c, &mut n);
+                        self.check(s, st, before, None, "fmi2FreeFMUstate(NULL)");
+                        return;
+                    }
+                    let k = *i as usize % slot.states.len();
+                    let (state, _) = slot.states.swap_remove(k);
+                    let st = slot.inst.free_state(state);
+                    assert_eq!(st, OK, "fmi2FreeFMUstate");
+                    self.calls += 1;
+                }
+                Op::Serialize(i) => {
+                    let slot = &self.slots[s];
+                    let Some(&(state, _)) = slot.states.get(*i as usize % slot.states.len().max(1))
+                    else {
+                        return;
+                    };
+                    let blob = slot.inst.serialize(state);
+                    self.calls += 2;
+                    if self.blobs.len() < 8 {
+                        self.blobs.push(blob);
+                    } else {
+                        let k = *i as usize % 8;
+                        self.blobs[k] = blob;
+                    }
+                }
+                Op::Deserialize { blob, mutation, at } => {
+                    self.deserialize(s, *blob, *mutation, *at, before)
+                }
+                Op::InputDerivative {
+                    order,
+                    val,
+                    null_order,
+                } => {
+                    let vr = fmu.vr("cart.acceleration");
+                    let v = REALS[*val as usize % REALS.len()];
+                    let o = c_int::from(*order);
+                    let st = fmu.f::<InDerivs>("fmi2SetRealInputDerivatives")(
+                        c,
+                        &vr,
+                        1,
+                        if *null_order { null() } else { &o },
+                        &v,
+                    );
+                    let must = if *null_order {
+                        Some("NULL order array")
+                    } else if v.is_nan() {
+                        Some("NaN")
+                    } else if !(1..=2).contains(&o) {
+                        Some("order outside 1..=maxInputDerivativeOrder")
+                    } else {
+                        None
+                    };
+                    self.check(s, st, before, must, "fmi2SetRealInputDerivatives");
+                }
+                Op::OutputDerivative { vr, order } => {
+                    let (vr, var) = self.vr(*vr);
+                    let o = c_int::from(*order);
+                    let mut out = f64::NAN;
+                    let st =
+                        fmu.f::<OutDerivs>("fmi2GetRealOutputDerivatives")(c, &vr, 1, &o, &mut out);
+                    let must = if var.is_none() {
+                        Some("unknown value reference")
+                    } else if !(1..=2).contains(&o) {
+                        Some("order outside 1..=maxOutputDerivativeOrder")
+                    } else {
+                        None
+                    };
+                    self.check(s, st, before, must, "fmi2GetRealOutputDerivatives");
+                    if st == OK {
+                        assert!(out.is_finite(), "output derivative of {vr}: {out}");
+                    }
+                }
+                Op::Status { kind } => {
+                    let k = c_int::from(*kind % 6) - 1;
+                    let mut r = f64::NAN;
+                    let st = fmu.f::<RealStatus>("fmi2GetRealStatus")(c, k, &mut r);
+                    self.check(s, st, before, None, "fmi2GetRealStatus");
+                    // Not an fmi2StatusKind, or not a Real one: Discard (information not
+                    // available, as the standard words it) or Error, never OK.
+                    if k != LAST_SUCCESSFUL_TIME {
+                        assert_ne!(st, OK, "fmi2GetRealStatus({k})");
+                    } else if st == OK {
+                        assert!(r.is_finite(), "lastSuccessfulTime {r}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn set(
+        &mut self,
+        s: usize,
+        ty: u8,
+        sels: &[u16],
+        vals: &[u16],
+        null_vr: bool,
+        null_val: bool,
+        before: usize,
+    ) {
+        let fmu = self.fmu;
+        let c = self.slots[s].inst.c;
+        let phase = self.slots[s].phase;
+        let resolved: Vec<(u32, Option<Variable>)> = sels
+            .iter()
+            .map(|&x| {
+                let (v, var) = self.vr(x);
+                (v, var.cloned())
+            })
+            .collect();
+        let vrs: Vec<u32> = resolved.iter().map(|r| r.0).collect();
+        let n = vrs.len();
+        let vp = if null_vr { null() } else { vrs.as_ptr() };
+        let mut why = None;
+        if n > 0 && (null_vr || null_val) {
+            why = Some("NULL array with nvr > 0");
+        }
+        let ty = [
+            VarType::Real,
+            VarType::Integer,
+            VarType::Boolean,
+            VarType::String,
+        ][ty as usize];
+        for (k, (_, var)) in resolved.iter().enumerate() {
+            match var {
+                None => why = why.or(Some("unknown value reference")),
+                Some(v) if v.ty != ty => why = why.or(Some("wrong type")),
+                Some(v) if v.causality == "output" || v.causality == "calculatedParameter" => {
+                    why = why.or(Some("outputs cannot be set"))
+                }
+                Some(v)
+                    if v.causality == "parameter"
+                        && v.variability == "fixed"
+                        && phase == Phase::Step =>
+                {
+                    why = why.or(Some("fixed parameter after initialization"))
+                }
+                Some(_)
+                    if ty == VarType::Real && REALS[vals[k] as usize % REALS.len()].is_nan() =>
+                {
+                    why = why.or(Some("NaN"))
+                }
+                Some(_) => {}
+            }
+        }
+        // SAFETY: arrays of `n` elements or NULL.
+        let st = unsafe {
+            match ty {
+                VarType::Real => {
+                    let v: Vec<f64> = (0..n)
+                        .map(|k| REALS[vals[k] as usize % REALS.len()])
+                        .collect();
+                    fmu.f::<SetR>("fmi2SetReal")(
+                        c,
+                        vp,
+                        n,
+                        if null_val { null() } else { v.as_ptr() },
+                    )
+                }
+                VarType::Integer => {
+                    let v: Vec<i32> = (0..n)
+                        .map(|k| {
+                            let pool = integer_pool(
+                                resolved[k].1.as_ref().map_or("", |v| v.name.as_str()),
+                            );
+                            pool[vals[k] as usize % pool.len()]
+                        })
+                        .collect();
+                    fmu.f::<SetI>("fmi2SetInteger")(
+                        c,
+                        vp,
+                        n,
+                        if null_val { null() } else { v.as_ptr() },
+                    )
+                }
+                VarType::Boolean => {
+                    let v: Vec<c_int> = (0..n)
+                        .map(|k| [0, 1, 2, -1][vals[k] as usize % 4])
+                        .collect();
+                    fmu.f::<SetI>("fmi2SetBoolean")(
+                        c,
+                        vp,
+                        n,
+                        if null_val { null() } else { v.as_ptr() },
+                    )
+                }
+                VarType::String => {
+                    let owned: Vec<CString> = (0..n)
+                        .map(|k| CString::new(STRINGS[vals[k] as usize % STRINGS.len()]).unwrap())
+                        .collect();
+                    let ptrs: Vec<CStrPtr> = owned.iter().map(|x| x.as_ptr()).collect();
+                    fmu.f::<SetS>("fmi2SetString")(
+                        c,
+                        vp,
+                        n,
+                        if null_val { null() } else { ptrs.as_ptr() },
+                    )
+                }
+            }
+        };
+        let what = format!("fmi2Set{ty:?} {vrs:?}");
+        self.check(
+            s,
+            st,
+            before,
+            if phase == Phase::Unknown {
+                why.filter(|w| !w.starts_with("fixed"))
+            } else {
+                why
+            },
+            &what,
+        );
+    }
+
+    fn get(
+        &mut self,
+        s: usize,
+        ty: u8,
+        sels: &[u16],
+        null_vr: bool,
+        null_val: bool,
+        before: usize,
+    ) {
+        let fmu = self.fmu;
+        let c = self.slots[s].inst.c;
+        let resolved: Vec<(u32, Option<Variable>)> = sels
+            .iter()
+            .map(|&x| {
+                let (v, var) = self.vr(x);
+                (v, var.cloned())
+            })
+            .collect();
+        let vrs: Vec<u32> = resolved.iter().map(|r| r.0).collect();
+        let n = vrs.len();
+        let vp = if null_vr { null() } else { vrs.as_ptr() };
+        let ty = [
+            VarType::Real,
+            VarType::Integer,
+            VarType::Boolean,
+            VarType::String,
+        ][ty as usize];
+        let mut why = (n > 0 && (null_vr || null_val)).then_some("NULL array with nvr > 0");
+        for (_, var) in &resolved {
+            match var {
+                None => why = why.or(Some("unknown value reference")),
+                Some(v) if v.ty != ty => why = why.or(Some("wrong type")),
+                Some(_) => {}
+            }
+        }
+        let what = format!("fmi2Get{ty:?} {vrs:?}");
+        // SAFETY: arrays of `n` elements or NULL.
+        unsafe {
+            match ty {
+                VarType::Real => {
+                    let mut v = vec![f64::NAN; n];
+                    let st = fmu.f::<GetR>("fmi2GetReal")(
+                        c,
+                        vp,
+                        n,
+                        if null_val { null_mut() } else { v.as_mut_ptr() },
+                    );
+                    self.check(s, st, before, why, &what);
+                    if st == OK {
+                        assert!(v.iter().all(|x| x.is_finite()), "{what}: {v:?}");
+                    }
+                }
+                VarType::Integer | VarType::Boolean => {
+                    let mut v = vec![0; n];
+                    let name = if ty == VarType::Integer {
+                        "fmi2GetInteger"
+                    } else {
+                        "fmi2GetBoolean"
+                    };
+                    let st = fmu.f::<GetI>(name)(
+                        c,
+                        vp,
+                        n,
+                        if null_val { null_mut() } else { v.as_mut_ptr() },
+                    );
+                    self.check(s, st, before, why, &what);
+                    if st == OK && ty == VarType::Boolean {
+                        assert!(v.iter().all(|b| *b == 0 || *b == 1), "{what}: {v:?}");
+                    }
+                }
+                VarType::String => {
+                    let mut v: Vec<CStrPtr> = vec![null(); n];
+                    let st = fmu.f::<GetS>("fmi2GetString")(
+                        c,
+                        vp,
+                        n,
+                        if null_val { null_mut() } else { v.as_mut_ptr() },
+                    );
+                    self.check(s, st, before, why, &what);
+                    if st == OK {
+                        for p in &v {
+                            assert!(!p.is_null(), "{what}: NULL string");
+                            assert!(CStr::from_ptr(*p).to_str().is_ok(), "{what}: not UTF-8");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn deserialize(&mut self, s: usize, blob: u8, mutation: u8, at: u16, before: usize) {
+        let Some(orig) =
+            (!self.blobs.is_empty()).then(|| self.blobs[blob as usize % self.blobs.len()].clone())
+        else {
+            return;
+        };
+        let guid = self.fmu.description.guid.clone();
+        let at = at as usize;
+        let (bytes, must) = match mutation % 8 {
+            0 => (orig.clone(), None),
+            1 => (orig[..at % orig.len()].to_vec(), Some("truncated")),
+            2 => {
+                let mut b = orig.clone();
+                b[at % orig.len()] ^= 1 << (at % 8);
+                (b, Some("bit flipped under the checksum"))
+            }
+            3 => {
+                let mut b = orig.clone();
+                b.push(0);
+                (b, Some("trailing byte"))
+            }
+            4 => (
+                seal("{00000000-0000-0000-0000-000000000000}", body(&orig)),
+                Some("foreign GUID"),
+            ),
+            5 if !resealed_bodies() => (orig.clone(), None),
+            5 => {
+                // A valid envelope around a body with one bit flipped: the model may accept a
+                // different but valid state, or refuse it; it must not crash.
+                let mut b = body(&orig).to_vec();
+                if !b.is_empty() {
+                    let k = at % b.len();
+                    b[k] ^= 1 << (at % 8);
+                }
+                (seal(&guid, &b), None)
+            }
+            6 => {
+                let b = body(&orig);
+                (
+                    seal(&guid, &b[..at % b.len().max(1)]),
+                    Some("body truncated"),
+                )
+            }
+            _ => (
+                (0..at % 300).map(|k| (k * 131 + at) as u8).collect(),
+                Some("random bytes"),
+            ),
+        };
+        let (st, state) = self.slots[s].inst.deserialize(&bytes);
+        self.check(s, st, before, must, "fmi2DeSerializeFMUstate");
+        self.stats.deserialized_ok += usize::from(st == OK);
+        self.stats.mutated_refused += usize::from(must.is_some() && st == ERROR);
+        if st == OK {
+            assert!(!state.is_null());
+            self.slots[s].states.push((state, f64::NAN));
+        }
+    }
+}
+
+#[test]
+fn random_call_sequences_never_crash_and_refusals_are_errors() {
+    let fmu = Fmu::get();
+    let calls = total_calls();
+    // Sequences of 1..=OPS_PER_CASE ops (about OPS_PER_CASE / 2 on average, some of them bursts).
+    let cases = calls.div_ceil(OPS_PER_CASE);
+    let seed: u64 = std::env::var("FMU_FUZZ_SEED")
+        .ok()
+        .map(|s| {
+            s.parse()
+                .unwrap_or_else(|e| panic!("FMU_FUZZ_SEED={s:?}: {e}"))
+        })
+        .unwrap_or(0);
+    let mut seed_bytes = [0u8; 32];
+    seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: cases as u32,
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes),
+    );
+    let done = std::cell::Cell::new(0usize);
+    let stats = std::cell::Cell::new(Stats::default());
+    let result = runner.run(&prop::collection::vec(op(), 1..=OPS_PER_CASE), |ops| {
+        let mut h = Harness::new(fmu);
+        h.run(&ops);
+        done.set(done.get() + h.calls);
+        let mut total = stats.get();
+        total.add(&h.stats);
+        stats.set(total);
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    println!(
+        "{} FMI calls in {cases} random sequences (seed {seed}): no crash, every refusal an error",
+        done.get()
+    );
+    let st = stats.get();
+    println!("{st:?}");
+    assert!(done.get() >= calls / 2, "only {} calls made", done.get());
+    // Coverage: the sequences reach stepping and state restores, not only refusals.
+    let n = done.get();
+    assert!(st.inits_ok * 200 >= n, "successful initializations: {st:?}");
+    assert!(st.steps_ok * 50 >= n, "successful steps: {st:?}");
+    assert!(st.deserialized_ok > 0 && st.mutated_refused > 0, "{st:?}");
+}
