@@ -84,14 +84,20 @@ def newmark(beam, t, f, y1, T=3.0):
         wt_l2=l2,
         tip_error=float(np.max(np.abs(tip[: i_T + 1] - y1[: i_T + 1]))),
         tip_after=float(np.max(np.abs(tip[i_T:]))),
+        extra=dict(q=qT, v=vT),
     )
 
 
-def stiff(beam, cart, T=3.0, method="BDF", rtol=1e-8, atol=1e-10, cap=120.0, y1=None):
+def stiff(beam, cart, T=3.0, method="BDF", rtol=1e-8, atol=1e-10, cap=120.0, y1=None, form="absolute"):
     """The first-order system y = (q, v), y' = (v, -M^-1 (K q + k f(t))) with a stiff
     SciPy solver (BDF or Radau) and its constant sparse Jacobian, stepped until
     t = T or `cap` seconds of wall time. `y1(t)` (planned tip) is compared at
-    every accepted step."""
+    every accepted step.
+
+    form = "absolute" integrates q (the paper's w_N = f(t)); form = "relative"
+    integrates r = q - f 1 (DESIGN section 2: M r'' + K r = -M 1 f'', r(0) = 0),
+    which starts from an exact zero instead of a state at rest whose K q + k f
+    is round-off (about 1e-15 relative, but excited at omega_max ~ 1e6 rad/s)."""
     t0 = time.perf_counter()
     ndof = beam.ndof
     Minv = sp.csc_matrix(spla.inv(beam.M))  # M is diagonal but for the 2x2 tip block
@@ -99,11 +105,27 @@ def stiff(beam, cart, T=3.0, method="BDF", rtol=1e-8, atol=1e-10, cap=120.0, y1=
     b = -(Minv @ beam.k)
     jac = sp.bmat([[None, sp.identity(ndof)], [A, None]], format="csc")
 
-    def rhs(t, y):
-        q, v = y[:ndof], y[ndof:]
-        return np.concatenate([v, A @ q + b * cart.f(t)])
+    one = np.ones(ndof)
+    if form == "absolute":
 
-    y0 = np.concatenate([np.full(ndof, cart.f(0.0)), np.zeros(ndof)])
+        def rhs(t, y):
+            return np.concatenate([y[ndof:], A @ y[:ndof] + b * cart.f(t)])
+
+        def absolute(t, y):
+            return y[:ndof], y[ndof:]
+
+        y0 = np.concatenate([np.full(ndof, cart.f(0.0)), np.zeros(ndof)])
+    elif form == "relative":
+
+        def rhs(t, y):
+            return np.concatenate([y[ndof:], A @ y[:ndof] - one * cart.ddf(t)])
+
+        def absolute(t, y):
+            return y[:ndof] + cart.f(t), y[ndof:] + cart.df(t)
+
+        y0 = np.zeros(2 * ndof)
+    else:
+        raise ValueError(f"form {form!r}: absolute or relative")
     solver_cls = {"BDF": BDF, "Radau": Radau}[method]
     solver = solver_cls(rhs, 0.0, y0, T, rtol=rtol, atol=atol, jac=jac)
     setup = time.perf_counter() - t0
@@ -114,23 +136,84 @@ def stiff(beam, cart, T=3.0, method="BDF", rtol=1e-8, atol=1e-10, cap=120.0, y1=
         solver.step()
         steps += 1
         if y1 is not None:
-            tip_error = max(tip_error, abs(solver.y[1] - y1(solver.t)))
+            tip_error = max(tip_error, abs(absolute(solver.t, solver.y)[0][1] - y1(solver.t)))
     wall = time.perf_counter() - t0
     res = Result(
-        name=f"solve_ivp {method}, sparse Jacobian, rtol {rtol:g}, atol {atol:g}",
+        name=f"solve_ivp {method} ({form}), sparse Jacobian, rtol {rtol:g}, atol {atol:g}",
         wall=wall,
         setup=setup,
         t_reached=solver.t,
         finished=solver.status == "finished",
         steps=steps,
         tip_error=tip_error,
-        extra=dict(nfev=solver.nfev, njev=solver.njev, nlu=solver.nlu, cap=cap),
+        extra=dict(nfev=solver.nfev, njev=solver.njev, nlu=solver.nlu, cap=cap, last_step=solver.step_size),
     )
     if res.finished:
-        q, v = solver.y[:ndof], solver.y[ndof:]
+        q, v = absolute(solver.t, solver.y)
         res.w_h2, res.wt_l2 = beam.norms(q, v, cart.f(T), cart.df(T))
     return res
 
 
 def paper_beam():
     return fd_model.assemble()
+
+
+def modal_reference(beam, csv, modes=40, T=3.0, gauss=10, omega_scale=None):
+    """Exact-in-time reference for the fd model: the `modes` lowest modes from the
+    factored (SVD) eigen-solution, each oscillator's Duhamel integral
+        eta(T) = -Gamma int_0^T sin(omega (T - tau)) / omega a(tau) dtau,
+        eta'(T) = -Gamma int_0^T cos(omega (T - tau)) a(tau) dtau,   a = f''
+    (relative coordinates r = q - f 1, M r'' + K r = -M 1 a, r(0) = 0) by
+    `gauss`-point Gauss-Legendre on every interval of the CSV grid (T a grid
+    point), a the second derivative of the quintic Hermite of the planner's
+    samples. The truncated modes enter quasi-statically (mode acceleration:
+    -(K^-1 M 1 - sum_n phi_n Gamma_n / omega_n^2) a(T); zero at rest).
+    `omega_scale` multiplies the frequencies (sensitivity studies).
+    Returns dict(q, v, w_h2, wt_l2): absolute displacement and velocity at T
+    (v without the truncated modes' jerk term)."""
+    import scipy.linalg
+
+    ndof = beam.ndof
+    Dq = (beam.D2 @ beam.P[:, :ndof]).toarray()
+    A = np.sqrt(beam.strain_weights)[:, None] * Dq
+    R = scipy.linalg.cholesky(beam.M.toarray(), lower=False)
+    B = scipy.linalg.solve_triangular(R, A.T, trans="T", lower=False).T
+    _, s, Vt = scipy.linalg.svd(B)
+    order = np.argsort(s)[:modes]
+    omega = s[order] * (1.0 if omega_scale is None else np.asarray(omega_scale)[: len(order)])
+    V = Vt[order].T  # orthonormal eigenvectors of R^-T K R^-1
+    Phi = scipy.linalg.solve_triangular(R, V, lower=False)  # r = Phi eta, Phi^T M Phi = I
+    load = beam.M @ np.ones(ndof)
+    gamma = Phi.T @ load
+    t = csv["t"]
+    i_T = int(round(T / (t[1] - t[0])))
+    poly = BPolyCache.get(csv)
+    xg, wg = np.polynomial.legendre.leggauss(gauss)
+    a, b = t[:i_T], t[1 : i_T + 1]
+    tau = (0.5 * (b - a)[:, None] * (xg[None, :] + 1) + a[:, None]).ravel()
+    wq = (0.5 * (b - a)[:, None] * wg[None, :]).ravel() * poly(tau)
+    arg = np.outer(omega, T - tau)
+    eta = -gamma * ((np.sin(arg) @ wq) / omega)
+    eta_dot = -gamma * (np.cos(arg) @ wq)
+    f_T, df_T, ddf_T = csv["f"][i_T], csv["df"][i_T], csv["ddf"][i_T]
+    static = spla.spsolve(beam.K, load) - Phi @ (gamma / omega**2)
+    q = Phi @ eta - static * ddf_T + f_T
+    v = Phi @ eta_dot + df_T
+    h2, l2 = beam.norms(q, v, f_T, df_T)
+    return dict(q=q, v=v, w_h2=h2, wt_l2=l2)
+
+
+class BPolyCache:
+    """f'' of the quintic Hermite interpolant of a CSV (built once per CSV)."""
+
+    _cache = {}
+
+    @classmethod
+    def get(cls, csv):
+        key = id(csv["t"])
+        if key not in cls._cache:
+            from scipy.interpolate import BPoly
+
+            p = BPoly.from_derivatives(csv["t"], np.column_stack([csv["f"], csv["df"], csv["ddf"]]))
+            cls._cache[key] = p.derivative(2)
+        return cls._cache[key]

@@ -37,13 +37,14 @@ def plan_csv(dt, to=None, extra=()):
 
 
 class CartInput:
-    """f(t), f'(t) of the plan, quintic Hermite between CLI samples; constant
+    """f(t), f'(t), f''(t) of the plan, quintic Hermite between CLI samples; constant
     continuation (the plan is at rest) outside the sampled interval."""
 
     def __init__(self, csv):
         self.t = csv["t"]
         self.poly = BPoly.from_derivatives(self.t, np.column_stack([csv["f"], csv["df"], csv["ddf"]]))
         self.dpoly = self.poly.derivative()
+        self.ddpoly = self.poly.derivative(2)
         self.f_end = (csv["f"][0], csv["f"][-1])
 
     def f(self, t):
@@ -57,3 +58,8 @@ class CartInput:
         if t <= self.t[0] or t >= self.t[-1]:
             return 0.0
         return float(self.dpoly(t))
+
+    def ddf(self, t):
+        if t <= self.t[0] or t >= self.t[-1]:
+            return 0.0
+        return float(self.ddpoly(t))

@@ -12,7 +12,7 @@
 //! `cargo run --release -p beam --example example1_timing -- [--reps R]
 //!  [--elements E] [--degree P] [--fd INTERVALS] [--modes n] [--terms N] [--step h]`
 
-use beam::{BeamProperties, Discretization, Plant, PlantConfig, Stepper};
+use beam::{BeamProperties, Cart, Discretization, Plant, PlantConfig, Stepper};
 use planner::{Planner, PlannerConfig};
 use std::time::Instant;
 
@@ -72,6 +72,25 @@ fn parse() -> Result<Options, String> {
     Ok(o)
 }
 
+/// The planned cart motion at `t` (f and four derivatives).
+fn cart_of(pl: &Planner, t: f64) -> Cart {
+    let mut d = [0.0; 5];
+    pl.input_derivatives(t, &mut d);
+    Cart {
+        position: d[0],
+        velocity: d[1],
+        acceleration: d[2],
+        jerk: d[3],
+        snap: d[4],
+    }
+}
+
+/// Report a refused configuration and exit with status 1.
+fn fail<T>(what: &str, e: impl std::fmt::Display) -> T {
+    eprintln!("example1_timing: {what}: {e}");
+    std::process::exit(1)
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -80,10 +99,7 @@ fn median(v: &mut [f64]) -> f64 {
 fn main() {
     let o = match parse() {
         Ok(o) => o,
-        Err(e) => {
-            eprintln!("example1_timing: {e}");
-            std::process::exit(2);
-        }
+        Err(e) => fail("options", e),
     };
     let beam = BeamProperties {
         length: 0.5,
@@ -105,30 +121,37 @@ fn main() {
     let (mut t_planner, mut t_plant, mut t_run) = (vec![], vec![], vec![]);
     let mut tips = vec![0.0; steps];
     let mut last = None;
+    // Steps whose end-point cart motion the stepper did not keep (then the
+    // planner is evaluated once more); 0 in planner-driven runs.
+    let mut fallbacks = 0usize;
     for _ in 0..o.reps {
         let t0 = Instant::now();
-        let pl = Planner::new(&pcfg).unwrap_or_else(|e| panic!("planner: {e}"));
+        let pl = Planner::new(&pcfg).unwrap_or_else(|e| fail("planner", e));
         t_planner.push(t0.elapsed().as_secs_f64());
         let t0 = Instant::now();
-        let p = Plant::build(&beam, &config).unwrap_or_else(|e| panic!("plant: {e}"));
+        let p = Plant::build(&beam, &config).unwrap_or_else(|e| fail("plant", e));
         t_plant.push(t0.elapsed().as_secs_f64());
         let t0 = Instant::now();
         let mut st = Stepper::new(&p);
         let mut s = p.rest_state(0.0);
+        fallbacks = 0;
         let mut accel = |t: f64, out: &mut [f64]| {
             pl.input_derivatives(t, out);
         };
         for tip in tips.iter_mut() {
             p.step_smooth(&mut st, &mut s, o.step, &mut accel)
-                .unwrap_or_else(|e| panic!("step: {e}"));
-            let cart = st.cart_at(s.time).expect("cart motion at the step end");
+                .unwrap_or_else(|e| fail("step", e));
+            let cart = st.cart_at(s.time).unwrap_or_else(|| {
+                fallbacks += 1;
+                cart_of(&pl, s.time)
+            });
             *tip = p.tip_position(&s, &cart);
         }
         t_run.push(t0.elapsed().as_secs_f64());
         last = Some((pl, p, s, st));
     }
     let (pl, p, s, st) = last.expect("reps >= 1");
-    let cart = st.cart_at(s.time).expect("cart motion at the step end");
+    let cart = st.cart_at(s.time).unwrap_or_else(|| cart_of(&pl, s.time));
     let norms = p.norms(&s, &cart);
     let tip_error = tips
         .iter()
@@ -139,7 +162,7 @@ fn main() {
     println!(
         "{{\"discretization\": \"{:?}\", \"dofs\": {}, \"modes\": {}, \"terms\": {}, \"step\": {}, \"steps\": {}, \"reps\": {}, \
 \"planner_build_s\": {:e}, \"plant_build_s\": {:e}, \"run_s\": {:e}, \"run_min_s\": {:e}, \
-\"w_h2\": {:e}, \"wt_l2\": {:e}, \"tip_error\": {:e}, \"time_end\": {}}}",
+\"cart_fallbacks\": {}, \"w_h2\": {:e}, \"wt_l2\": {:e}, \"tip_error\": {:e}, \"time_end\": {}}}",
         o.discretization,
         p.dofs(),
         p.modes(),
@@ -151,6 +174,7 @@ fn main() {
         median(&mut t_plant),
         median(&mut t_run.clone()),
         min(&t_run),
+        fallbacks,
         norms.w_h2,
         norms.wt_l2,
         tip_error,
