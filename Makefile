@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 CARGO ?= cargo
 FMU := target/fmu/MovingCantileverBeam.fmu
 
-.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench examples clean
+.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench examples soak clean
 
 sysdeps:
 	@bash .ci/sysdeps.sh
@@ -39,6 +39,13 @@ demo: sysdeps venv fmu
 
 bench:
 	$(CARGO) bench --workspace
+
+# The long memory runs of docs/RELIABILITY.md (a few minutes).
+soak:
+	$(CARGO) build --release -p moving-beam --example soak
+	$(CARGO) run --release -q -p moving-beam --example soak -- 10000 1000000
+	valgrind --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=1 \
+		$${CARGO_TARGET_DIR:-target}/release/examples/soak 100 20000
 
 # Every example script (figures in out/); docs/RESULTS.md says which figures it embeds.
 examples: venv fmu
