@@ -391,8 +391,9 @@ fn child_process_harness_reports_a_good_run() {
 /// Known bug (found by the call fuzz, `call_fuzz.rs` seeds 1 and 2): `model.elements` has no
 /// upper bound, and the dense matrices of a fine discretization are allocated at exit of
 /// initialization (or when a state carrying such parameters is deserialized). A failed
-/// allocation aborts the host process: 100,000 fd intervals ask for 80 GB. The FMU must refuse
-/// such values with an error naming `model.elements`.
+/// allocation aborts the host process: 100,000 fd intervals ask for 80 GB, and so does a long
+/// beam on the default fd grid (1/600 m). The FMU must refuse such values with an error naming
+/// the parameter.
 #[test]
 #[ignore = "known bug: unbounded model.elements aborts the host (allocation failure); run with --ignored"]
 fn huge_discretizations_are_refused_not_an_abort() {
@@ -400,12 +401,14 @@ fn huge_discretizations_are_refused_not_an_abort() {
         ["model.discretization=fd", "model.elements=100000"],
         ["model.discretization=fem", "model.elements=3000"],
         ["model.discretization=fem", "model.elements=2147483647"],
+        ["model.discretization=fd", "beam.L=100"],
     ] {
         let (alive, stdout, stderr) = child(&[args[0], args[1], "--steps", "1"]);
         let tail: String = stderr.lines().take(3).collect::<Vec<_>>().join("\n");
         assert!(alive, "{args:?}: the host process died: {tail}");
         assert!(
-            stdout.contains("exitInitializationMode: 3") && stdout.contains("model.elements"),
+            stdout.contains("exitInitializationMode: 3")
+                && (stdout.contains("model.elements") || stdout.contains("beam.L")),
             "{args:?}: {stdout}"
         );
     }

@@ -133,3 +133,55 @@ impl Description {
             .value_reference
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g-1}">
+  <CoSimulation modelIdentifier="M_id"/>
+  <ModelVariables>
+    <ScalarVariable name="a.b" valueReference="7" causality="parameter" variability="fixed">
+      <Real start="1" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="s" valueReference="8" causality="parameter" variability="fixed"><String start="x &amp; y"/></ScalarVariable>
+    <ScalarVariable name="out" valueReference="100" causality="output"><Integer/></ScalarVariable>
+    <ScalarVariable name="loc" valueReference="3"><Boolean/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Outputs><Unknown index="3" dependencies=""/></Outputs></ModelStructure>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn parses_guid_identifier_and_variables() {
+        let d = Description::parse(XML).unwrap();
+        assert_eq!(d.guid, "{g-1}");
+        assert_eq!(d.model_identifier, "M_id");
+        let names: Vec<(&str, u32, VarType)> = d
+            .variables
+            .iter()
+            .map(|v| (v.name.as_str(), v.value_reference, v.ty))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                ("a.b", 7, VarType::Real),
+                ("s", 8, VarType::String),
+                ("out", 100, VarType::Integer),
+                ("loc", 3, VarType::Boolean)
+            ]
+        );
+        assert_eq!(d.var("out").unwrap().causality, "output");
+        assert_eq!(d.var("out").unwrap().variability, "continuous");
+        assert_eq!(d.var("loc").unwrap().causality, "local");
+        assert!(matches!(d.var("nope"), Err(E2eError::UnknownVariable(n)) if n == "nope"));
+    }
+
+    #[test]
+    fn refuses_a_description_without_guid_or_with_a_bad_value_reference() {
+        assert!(Description::parse("<fmiModelDescription/>").is_err());
+        let bad = XML.replace("valueReference=\"7\"", "valueReference=\"-7\"");
+        let e = Description::parse(&bad).unwrap_err().to_string();
+        assert!(e.contains("a.b") && e.contains("-7"), "{e}");
+    }
+}
