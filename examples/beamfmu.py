@@ -161,13 +161,13 @@ def omegas(params=None, count=5):
 
 def profile_function(expression, scalar=False):
     """A function of x for one of the FMU's profile strings (beam.rho, beam.EI), in the FMU's
-    expression syntax: numbers, + - * / ^, parentheses, exp sin cos sqrt, pi. numpy arrays in
+    expression syntax: numbers, + - * / ^, parentheses, exp ln sin cos sqrt, pi. numpy arrays in
     and out, or (scalar=True) a plain float function, faster for ODE right-hand sides."""
     code = compile(expression.replace("^", "**"), "<profile>", "eval")
     if scalar:
-        env = {"__builtins__": {}, "exp": math.exp, "sin": math.sin, "cos": math.cos, "sqrt": math.sqrt, "pi": math.pi}
+        env = {"__builtins__": {}, "exp": math.exp, "ln": math.log, "sin": math.sin, "cos": math.cos, "sqrt": math.sqrt, "pi": math.pi}
         return lambda x: float(eval(code, env, {"x": x}))
-    env = {"__builtins__": {}, "exp": np.exp, "sin": np.sin, "cos": np.cos, "sqrt": np.sqrt, "pi": np.pi}
+    env = {"__builtins__": {}, "exp": np.exp, "ln": np.log, "sin": np.sin, "cos": np.cos, "sqrt": np.sqrt, "pi": np.pi}
     return lambda x: np.broadcast_to(eval(code, env, {"x": x}), np.shape(x)).astype(float)
 
 

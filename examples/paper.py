@@ -10,20 +10,18 @@ except quadratures and the inequalities stated here):
   20-point Gauss-Legendre rule on [0, 3] (the FMU takes variable communication steps), so
   ||f^a - f^b||_L2(0,3) is a spectrally accurate quadrature; the script also prints the value
   with half the panels as its own accuracy check.
-* w(x, t): `shape.w0..w10` (x = i L / 10) on a uniform time grid.
-* w_t(x, t): the FMU has no velocity output at the shape points (only `tip.velocity` at
-  x = 0), so w_t is the central difference in t of the sampled `shape.w*`; its error is
-  measured at x = 0 against `tip.velocity` and printed.
-* ||w(., 3)||_H2 and ||w_t(., 3)||_L2: the FMU has no norm output, and 11 shape points do not
-  give an H2 norm. After the move the cart rests (f = f' = f'' = 0), so w is the relative
-  deflection with w(L) = w_x(L) = 0 and `beam.vibrationEnergy` E is the total energy
-  1/2 int rho w_t^2 + 1/2 m w_t(0)^2 + 1/2 J w_xt(0)^2 + 1/2 int EI w_xx^2 of the simulated
-  (modal) beam. Hence the rigorous upper bounds
-      ||w_t||_L2 <= sqrt(2 E / min rho),
-      ||w_xx||_L2 <= sqrt(2 E / min EI),
-      ||w_x||_L2^2 <= L^2/2 ||w_xx||^2,  ||w||_L2^2 <= L^4/8 ||w_xx||^2   (w(L) = w_x(L) = 0),
-  so ||w||_H2 <= sqrt(1 + L^2/2 + L^4/8) sqrt(2 E / min EI). These are bounds, like the
-  paper's "<" figures, not the norms themselves.
+* w(x, t), w_t(x, t): `shape.w0..w10` and `shape.v0..v10` (x = i L / 10) on a uniform time
+  grid. As a check, the central difference in t of `shape.w*` is compared with `shape.v*`.
+* ||w(., t)||_H2(0,L) and ||w_t(., t)||_L2(0,L), the paper's residual measures (Figures 3-4,
+  6-7): the FMU's outputs `beam.normH2` and `beam.velocityNormL2`, computed by the plant's own
+  quadrature of the modal field. Two independent checks are printed:
+  - Simpson's rule on the 11 `shape.v*` points against `beam.velocityNormL2` in the middle of
+    the move (where w_t is large, so the comparison means something);
+  - an energy bound: after the move the cart rests (f = f' = f'' = 0), so w is the relative
+    deflection with w(L) = w_x(L) = 0 and `beam.vibrationEnergy` E bounds
+        ||w_t||_L2 <= sqrt(2 E / min rho),
+        ||w||_H2 <= sqrt(1 + L^2/2 + L^4/8) sqrt(2 E / min EI)   (Poincare from the clamp);
+    the FMU's norms must lie below these bounds.
 """
 
 import argparse
@@ -38,6 +36,7 @@ import numpy as np  # noqa: E402
 import beamfmu  # noqa: E402
 
 SHAPE = [f"shape.w{i}" for i in range(11)]
+SHAPE_V = [f"shape.v{i}" for i in range(11)]
 MAIN_OUTPUTS = [
     "ff.position",
     "ff.tipPosition",
@@ -45,7 +44,9 @@ MAIN_OUTPUTS = [
     "tip.velocity",
     "drive.position",
     "beam.vibrationEnergy",
-] + SHAPE
+    "beam.normH2",
+    "beam.velocityNormL2",
+] + SHAPE + SHAPE_V
 
 EXAMPLES = {
     1: {
@@ -102,15 +103,17 @@ def energy_bounds(energy, length, rho_min, ei_min):
     return np.sqrt(1.0 + length**2 / 2.0 + length**4 / 8.0) * wxx, np.sqrt(2.0 * e / rho_min)
 
 
-def trapezoid(y, x):
-    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(x)))
+def simpson(y, x):
+    """Composite Simpson's rule on an odd number of equally spaced points."""
+    h = x[1] - x[0]
+    return float(h / 3.0 * (y[0] + y[-1] + 4.0 * np.sum(y[1:-1:2]) + 2.0 * np.sum(y[2:-1:2])))
 
 
 def parse(argv, example):
     p = argparse.ArgumentParser(description=f"The paper's Example {example} (Sec. 6.1) through MovingCantileverBeam.fmu")
     p.add_argument("--fd", action="store_true", help="model.discretization = fd (the paper's finite differences, step 1/600 m)")
     p.add_argument("--quick", action="store_true", help="coarser sampling (for the tests)")
-    p.add_argument("--modes", type=int, help="model.modes (default: the FMU's, 16)")
+    p.add_argument("--modes", type=int, help="model.modes (default: the FMU's, 16; fd 1/600 has 301 modes in all)")
     return p.parse_args(argv)
 
 
@@ -145,13 +148,18 @@ def run(example, argv=None):
     data = beamfmu.simulate(params, t, MAIN_OUTPUTS, label=f"f^10 run, {n} steps of {dt * 1e3:g} ms")
     col = {name: data[:, i] for i, name in enumerate(MAIN_OUTPUTS)}
     w = data[:, [MAIN_OUTPUTS.index(s) for s in SHAPE]]  # (time, x)
-    w_t = np.gradient(w, dt, axis=0, edge_order=2)
+    w_t = data[:, [MAIN_OUTPUTS.index(s) for s in SHAPE_V]]
     x = np.linspace(0.0, length, 11)
-    fd_error = float(np.max(np.abs(w_t[1:-1, 0] - col["tip.velocity"][1:-1])))
-    fd_scale = float(np.max(np.abs(col["tip.velocity"])))
+    # Checks of shape.v*: the time derivative of shape.w* (central differences, O(dt^2)), and
+    # shape.v0 is tip.velocity.
+    w_t_cd = np.gradient(w, dt, axis=0, edge_order=2)
+    cd_error = float(np.max(np.abs(w_t_cd[1:-1] - w_t[1:-1])))
+    v_scale = float(np.max(np.abs(w_t)))
 
     k3 = int(round(T_MOVE / dt))
     assert abs(t[k3] - T_MOVE) < 1e-12
+    km = k3 // 2  # middle of the move
+    wt_l2_simpson_mid = np.sqrt(simpson(w_t[km] ** 2, x))
     energy3 = float(col["beam.vibrationEnergy"][k3])
     h2_bound, wt_bound = energy_bounds(energy3, length, rho_min, ei_min)
     after = t >= T_MOVE - 1e-12
@@ -164,18 +172,29 @@ def run(example, argv=None):
         "f105": f105,
         "f53_half_panels": f53_half,
         "f105_half_panels": f105_half,
+        "w_h2": float(col["beam.normH2"][k3]),
+        "wt_l2": float(col["beam.velocityNormL2"][k3]),
+        "w_h2_max_after_T": float(np.max(col["beam.normH2"][after])),
+        "wt_l2_max_after_T": float(np.max(col["beam.velocityNormL2"][after])),
+        "w_h2_at_0": float(col["beam.normH2"][0]),
+        "w_h2_max": float(np.max(col["beam.normH2"])),
+        "wt_l2_max": float(np.max(col["beam.velocityNormL2"])),
+        "t_mid": float(t[km]),
+        "wt_l2_mid": float(col["beam.velocityNormL2"][km]),
+        "wt_l2_simpson_mid": float(wt_l2_simpson_mid),
         "w_h2_bound": float(h2_bound),
         "wt_l2_bound": float(wt_bound),
         "energy_at_T": energy3,
         "energy_max_after_T": float(np.max(col["beam.vibrationEnergy"][after])),
         "energy_max": float(np.max(col["beam.vibrationEnergy"])),
         "shape_sup_at_T": float(np.max(np.abs(w[k3]))),
-        "wt_l2_fd_at_T": float(np.sqrt(trapezoid(w_t[k3] ** 2, x))),
         "tip_vs_plan_max": float(np.max(np.abs(col["tip.position"] - col["ff.tipPosition"]))),
         "tip_at_0": float(col["tip.position"][0]),
         "cart_at_T": float(col["drive.position"][k3]),
-        "wt_fd_error_at_tip": fd_error,
-        "tip_velocity_max": fd_scale,
+        "shape_v_vs_central_difference": cd_error,
+        "shape_v_max": v_scale,
+        "shape_v0_vs_tip_velocity": float(np.max(np.abs(w_t[:, 0] - col["tip.velocity"]))),
+        "dt": dt,
         "paper": cfg["paper"],
     }
 
@@ -192,28 +211,40 @@ def print_table(r):
     rows = [
         ("||f^5 - f^3||_L2(0,3)", "m s^1/2", p["f53"], r["f53"]),
         ("||f^10 - f^5||_L2(0,3)", "m s^1/2", p["f105"], r["f105"]),
-        ("||w(.,3)||_H2(0,L)  (upper bound from beam.vibrationEnergy)", "m", p["w_h2"], r["w_h2_bound"]),
-        ("||w_t(.,3)||_L2(0,L) (upper bound from beam.vibrationEnergy)", "m/s", p["wt_l2"], r["wt_l2_bound"]),
+        ("||w(.,3)||_H2(0,L)   (beam.normH2)", "m", p["w_h2"], r["w_h2"]),
+        ("||w_t(.,3)||_L2(0,L) (beam.velocityNormL2)", "m/s", p["wt_l2"], r["wt_l2"]),
     ]
     print()
     print(f"Example {r['example']}, model.discretization = {r['discretization']}, model.modes = {r['modes']}")
-    print(f"{'quantity':62s} {'unit':8s} {'paper':>10s} {'ours':>11s} {'ours/paper':>11s}")
+    print(f"{'quantity':46s} {'unit':8s} {'paper':>10s} {'ours':>11s} {'ours/paper':>11s}")
     for name, unit, paper, ours in rows:
-        print(f"{name:62s} {unit:8s} {'< %.2g' % paper:>10s} {ours:11.3e} {ours / paper:11.2e}")
+        print(f"{name:46s} {unit:8s} {'< %.1e' % paper:>10s} {ours:11.3e} {ours / paper:11.2e}")
     print(f"  quadrature check (half the panels): ||f^5 - f^3|| = {r['f53_half_panels']:.6e}, ||f^10 - f^5|| = {r['f105_half_panels']:.3e}")
     print("  not in the paper:")
+    print(f"    max over t in [3, {T_STOP}] s of beam.normH2 {r['w_h2_max_after_T']:.3e} m, of beam.velocityNormL2 {r['wt_l2_max_after_T']:.3e} m/s")
+    print(f"    max during the move: beam.normH2 {r['w_h2_max']:.3e} m, beam.velocityNormL2 {r['wt_l2_max']:.3e} m/s; beam.normH2 at t = 0 {r['w_h2_at_0']:.9e} m")
     print(f"    beam.vibrationEnergy at t = 3 s            {r['energy_at_T']:.3e} J (max after 3 s {r['energy_max_after_T']:.3e} J, max during the move {r['energy_max']:.3e} J)")
     print(f"    max_i |shape.w_i(3)| (11 points)           {r['shape_sup_at_T']:.3e} m  (cart at {r['cart_at_T']:.3e} m)")
-    print(f"    ||w_t(.,3)|| by trapezoid of central diff. {r['wt_l2_fd_at_T']:.3e} m/s (11 shape points only)")
     print(f"    max_t |tip.position - ff.tipPosition|      {r['tip_vs_plan_max']:.3e} m over [0, {T_STOP}] s")
-    print(f"    central-difference w_t vs tip.velocity      {r['wt_fd_error_at_tip']:.3e} m/s (max |w_t(0,t)| {r['tip_velocity_max']:.3e} m/s)")
+    print("  checks of the FMU's outputs:")
+    print(
+        f"    energy bounds at t = 3 s (must exceed the norms): ||w||_H2 <= {r['w_h2_bound']:.3e} m, ||w_t||_L2 <= {r['wt_l2_bound']:.3e} m/s"
+    )
+    rel = abs(r["wt_l2_simpson_mid"] - r["wt_l2_mid"]) / r["wt_l2_mid"]
+    print(
+        f"    at t = {r['t_mid']:g} s: beam.velocityNormL2 {r['wt_l2_mid']:.9e} m/s, Simpson on shape.v0..v10 {r['wt_l2_simpson_mid']:.9e} m/s (rel. diff. {rel:.1e})"
+    )
+    print(
+        f"    central difference of shape.w* ({r['dt'] * 1e3:g} ms) vs shape.v*: {r['shape_v_vs_central_difference']:.3e} m/s of max |shape.v*| {r['shape_v_max']:.3e} m/s; "
+        f"|shape.v0 - tip.velocity| <= {r['shape_v0_vs_tip_velocity']:.1e} m/s"
+    )
     print()
     print("figures:")
     for f in r["figures"]:
         print(f"  {f}")
     print(
         f"Example {r['example']} ({r['discretization']}): ||f^5 - f^3|| = {r['f53']:.3e} (paper < {p['f53']:.0e}); "
-        f"at t = 3 s energy {r['energy_at_T']:.1e} J, ||w||_H2 <= {r['w_h2_bound']:.1e} m (paper < {p['w_h2']:.1e}); "
+        f"at t = 3 s ||w||_H2 = {r['w_h2']:.1e} m (paper < {p['w_h2']:.1e}), ||w_t||_L2 = {r['wt_l2']:.1e} m/s (paper < {p['wt_l2']:.1e}); "
         f"tip follows the plan to {r['tip_vs_plan_max']:.1e} m; figures in {beamfmu.OUT}/"
     )
 
@@ -268,8 +299,8 @@ def plot(example, tag, cfg, params, t, col, w, w_t, x, r, dt):
     stride = max(1, int(round(0.01 / dt)))
     ts = t[keep][::stride]
     for name, z, fig_no, zlabel, what, norm in (
-        ("w", w, fig_w, "w (m)", "Displacement $w(x,t)$", f"$\\|w(\\cdot,3)\\|_{{H^2}}$ <= {r['w_h2_bound']:.1e} m (bound from energy; paper < {r['paper']['w_h2']:.1e})"),
-        ("wt", w_t, fig_wt, "$w_t$ (m/s)", "Velocity $w_t(x,t)$ (central difference of shape.w*)", f"$\\|w_t(\\cdot,3)\\|_{{L^2}}$ <= {r['wt_l2_bound']:.1e} m/s (bound from energy; paper < {r['paper']['wt_l2']:.1e})"),
+        ("w", w, fig_w, "w (m)", "Displacement $w(x,t)$ (shape.w0..w10)", f"$\\|w(\\cdot,3)\\|_{{H^2}}$ = {r['w_h2']:.1e} m (beam.normH2; paper < {r['paper']['w_h2']:.1e})"),
+        ("wt", w_t, fig_wt, "$w_t$ (m/s)", "Velocity $w_t(x,t)$ (shape.v0..v10)", f"$\\|w_t(\\cdot,3)\\|_{{L^2}}$ = {r['wt_l2']:.1e} m/s (beam.velocityNormL2; paper < {r['paper']['wt_l2']:.1e})"),
     ):
         fig = plt.figure(figsize=(7, 5.5))
         ax = fig.add_subplot(projection="3d")
@@ -277,6 +308,28 @@ def plot(example, tag, cfg, params, t, col, w, w_t, x, r, dt):
         fig.tight_layout()
         paths.append(beamfmu.savefig(fig, f"{tag}_fig{fig_no}_{name}.png"))
         plt.close(fig)
+
+    # The paper's two residual measures against time, the FMU's norm outputs.
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    floor = 1e-18
+    ax.semilogy(t, np.maximum(col["beam.normH2"], floor), color="C0", lw=1.6, label=r"$\|w(\cdot,t)\|_{H^2(0,L)}$ (beam.normH2), m")
+    ax.semilogy(t, np.maximum(col["beam.velocityNormL2"], floor), color="C3", lw=1.2, label=r"$\|w_t(\cdot,t)\|_{L^2(0,L)}$ (beam.velocityNormL2), m/s")
+    ax.plot([T_MOVE], [r["paper"]["w_h2"]], "v", color="C0", ms=9, label=f"paper's $H^2$ figure at t = 3 s (< {r['paper']['w_h2']:.1e})")
+    ax.plot([T_MOVE], [r["paper"]["wt_l2"]], "v", color="C3", ms=9, mfc="none", label=f"paper's $L^2$ figure at t = 3 s (< {r['paper']['wt_l2']:.1e})")
+    ax.axvline(T_MOVE, color="0.5", ls=":", lw=1)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("norm (m, m/s)")
+    ax.set_ylim(floor, 1e2)
+    ax.set_title(
+        f"Example {example} ({disc}, {r['modes']} modes): residual measures; at t = 3 s "
+        f"{r['w_h2']:.1e} m and {r['wt_l2']:.1e} m/s",
+        fontsize=9,
+    )
+    ax.legend(fontsize=8, loc="lower left")
+    ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    paths.append(beamfmu.savefig(fig, f"{tag}_norms.png"))
+    plt.close(fig)
 
     # Figure 8 analogue: tip simulated vs planned, and the difference.
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)

@@ -7,17 +7,24 @@ Independent figures used here:
   (about 1.1e-9 / 1e-16 and 8.6e-9 / 7e-16), computed in the planner's tests from the
   planner directly by 20-point Gauss-Legendre, not through the FMU.
 * the paper's bounds (Figures 2-7 captions, Fig. 8's 3 mm experiment-vs-simulation error).
+* ||w(.,3)||_H2 and ||w_t(.,3)||_L2 of the fd model (1/600) in Example 1: 2.5e-6 and 6.3e-7,
+  measured by the beam crate's own test on the plant directly with all 301 modes (docs/beam.md),
+  not through the FMU; the FMU's norm outputs are also checked against Simpson's rule on its
+  11 shape.v* points and against upper bounds from beam.vibrationEnergy.
 * eigenfrequencies: a scipy shooting oracle in examples/eigenfrequencies.py.
+* the README's variable table: examples/variable_table.py on the session's FMU.
 """
 
 import os
 import pathlib
+import re
 import sys
 
 import numpy as np
 import pytest
 
-EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples"
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+EXAMPLES = ROOT / "examples"
 sys.path.insert(0, str(EXAMPLES))
 
 PAPER_FIGURE_BYTES = 300_000  # figures committed to docs/figures must stay below this
@@ -68,43 +75,76 @@ def test_series_convergence_in_n(n, example1, example2):
     assert r["f53_half_panels"] == pytest.approx(r["f53"], rel=1e-6)
 
 
+# Orders of magnitude of the fem residual norms at t = 3 s (exact modal plant, 16 modes): the
+# rounding level of the planned state, about 1e-15 (Ex. 1, starting at rest) and 1e-11 (Ex. 2,
+# whose non-steady initial state is projected onto the modes).
+FEM_RESIDUAL = {1: 1e-14, 2: 1e-10}
+
+
 @pytest.mark.parametrize("n", [1, 2])
 def test_residual_far_below_the_papers(n, example1, example2):
     r = {1: example1, 2: example2}[n]
     p = r["paper"]
     # The paper's fd simulation reaches 4.1e-3 / 8.1e-4 (Ex. 1) and 2.3e-2 / 1.6e-2 (Ex. 2);
     # the exact modal plant with the fem modes ends at rest to rounding.
-    assert r["w_h2_bound"] < 1e-8 * p["w_h2"]
-    assert r["wt_l2_bound"] < 1e-8 * p["wt_l2"]
+    assert 0.0 < r["w_h2"] < FEM_RESIDUAL[n] and 0.0 < r["wt_l2"] < FEM_RESIDUAL[n]
+    assert r["w_h2"] < 1e-8 * p["w_h2"] and r["wt_l2"] < 1e-8 * p["wt_l2"]
+    # ... and stays at rest.
+    assert r["w_h2_max_after_T"] < FEM_RESIDUAL[n] and r["wt_l2_max_after_T"] < FEM_RESIDUAL[n]
     assert r["energy_at_T"] < 1e-20
-    assert r["energy_max"] > 1e-3  # it did vibrate during the move
+    assert r["energy_max"] > 1e-3 and r["wt_l2_max"] > 0.1  # it did vibrate during the move
     assert r["tip_vs_plan_max"] < 1e-12
     assert r["shape_sup_at_T"] < 1e-12 and r["cart_at_T"] == 0.0
 
 
+@pytest.mark.parametrize("n", [1, 2])
+def test_norm_outputs_against_independent_figures(n, example1, example2):
+    r = {1: example1, 2: example2}[n]
+    # Upper bounds from the energy (beam at rest on a resting cart, Poincare from the clamp).
+    assert r["w_h2"] <= r["w_h2_bound"] and r["wt_l2"] <= r["wt_l2_bound"]
+    # Simpson's rule on the 11 shape.v* points in the middle of the move, where w_t is smooth
+    # and large: agrees with the plant's quadrature to the 11-point rule's accuracy.
+    assert r["wt_l2_simpson_mid"] == pytest.approx(r["wt_l2_mid"], rel=1e-4)
+    # shape.v* is the time derivative of shape.w* (central differences, O(dt^2) at 2 ms).
+    assert r["shape_v_vs_central_difference"] < 1e-4 * r["shape_v_max"]
+    assert r["shape_v0_vs_tip_velocity"] == 0.0
+
+
 def test_example1_moves_from_03_to_rest_at_0(example1):
     assert example1["tip_at_0"] == pytest.approx(0.3, abs=1e-12)
+    # w = 0.3 m on [0, L], at rest: ||w||_H2 = 0.3 sqrt(L).
+    assert example1["w_h2_at_0"] == pytest.approx(0.3 * np.sqrt(0.5), rel=1e-12)
     assert example1["shape_sup_at_T"] < 1e-12
 
 
-def test_central_difference_velocity_matches_tip_velocity(example1, example2):
-    # w_t surfaces come from central differences of shape.w* (2 ms in --quick): checked at x = 0.
-    for r in (example1, example2):
-        assert r["wt_fd_error_at_tip"] < 1e-4 * r["tip_velocity_max"]
-
-
-def test_fd_residual_below_the_papers_but_above_fem(examples, example1):
+def test_fd_residual_below_the_papers_and_as_the_beam_crate_measures(examples, example1):
     fd = examples["paper"].run(1, ["--quick", "--fd"])
-    assert fd["w_h2_bound"] < 0.1 * fd["paper"]["w_h2"]
-    assert fd["wt_l2_bound"] < 0.1 * fd["paper"]["wt_l2"]
+    assert fd["w_h2"] < 1e-2 * fd["paper"]["w_h2"]
+    assert fd["wt_l2"] < 1e-2 * fd["paper"]["wt_l2"]
+    # docs/beam.md, the plant with all 301 fd modes, exact in time: 2.5e-6 and 6.3e-7.
+    assert fd["w_h2"] == pytest.approx(2.5e-6, rel=0.05)
+    assert fd["wt_l2"] == pytest.approx(6.3e-7, rel=0.05)
+    assert fd["w_h2"] <= fd["w_h2_bound"] and fd["wt_l2"] <= fd["wt_l2_bound"]
     # The planner inverts the exact model, so the fd model's 1e-6 frequency error leaves
     # a residual vibration far above the fem one.
-    assert fd["energy_at_T"] > 1e6 * example1["energy_at_T"]
+    assert fd["w_h2"] > 1e6 * example1["w_h2"]
     assert fd["f53"] == pytest.approx(example1["f53"], rel=1e-12)
 
 
+def test_fd_example2_with_every_mode_is_of_the_papers_order(examples):
+    # All 301 modes of the 1/600 grid, as in the paper's fd simulation: the fd model's spatial
+    # error in its high modes leaves a residual of the paper's order, still below its figures.
+    fd = examples["paper"].run(2, ["--quick", "--fd", "--modes", "301"])
+    for ours, paper in ((fd["w_h2"], fd["paper"]["w_h2"]), (fd["wt_l2"], fd["paper"]["wt_l2"])):
+        assert 0.1 * paper < ours < paper
+    # docs/beam.md (the plant directly, all modes): 6.8e-3 and 1.2e-2.
+    assert fd["w_h2"] == pytest.approx(6.8e-3, rel=0.05)
+    assert fd["wt_l2"] == pytest.approx(1.2e-2, rel=0.05)
+    assert fd["w_h2"] <= fd["w_h2_bound"] and fd["wt_l2"] <= fd["wt_l2_bound"]
+
+
 def test_figures_are_written_and_small(example1):
-    assert len(example1["figures"]) == 4
+    assert len(example1["figures"]) == 5
     for f in example1["figures"]:
         size = pathlib.Path(f).stat().st_size
         assert 10_000 < size < PAPER_FIGURE_BYTES, (f, size)
@@ -142,3 +182,18 @@ def test_eigenfrequencies_against_shooting(examples):
     # Second-order convergence of fd from h = 1/300 to 1/600 (modes 2-5).
     ratio = r["rel"]["fd h = 1/300"][1:] / paper_fd[1:]
     assert np.all((ratio > 3.5) & (ratio < 4.5)), ratio
+
+
+BEGIN, END = "<!-- variable-table:begin -->", "<!-- variable-table:end -->"
+
+
+def test_readme_variable_table_is_generated(beam_fmu):
+    import variable_table
+
+    readme = (ROOT / "README.md").read_text()
+    m = re.search(re.escape(BEGIN) + r"\n(.*?)" + re.escape(END), readme, re.S)
+    assert m, "README.md has no variable-table markers"
+    expected = variable_table.table(beam_fmu)
+    assert m.group(1) == expected, "README's variable table is stale: paste `python examples/variable_table.py`"
+    # The table lists every variable of the FMU (and nothing else).
+    assert m.group(1).count("\n| `") == expected.count("\n| `") > 60
