@@ -8,6 +8,7 @@ Rows, each with wall time and the residual at t = 3 (the exact answer is zero):
   plant fd 1/600    the same plant on the paper's fd model with all 301 modes (exact in time)
   Newmark           average acceleration + sparse LU, dt = 1e-4, fd 1/600 (baselines.py)
   BDF               SciPy's stiff BDF, sparse Jacobian, fd 1/600, under a wall-time cap
+  reference         the fd 1/600 model solved exactly in time (baselines.modal_reference)
 and the FMU through fmpy: simulate_fmu of the default experiment (0..4 s, 1 ms), and
 the time spent inside fmi2DoStep measured by a ctypes loop, the rest being Python.
 Needs the beam-plan binary, the example binary and the packaged FMU; builds the
@@ -73,6 +74,7 @@ def main():
     nm_wall = statistics.median(r.wall for r in nm_runs)
     nm_setup = statistics.median(r.setup for r in nm_runs)
     nm_min = min(r.wall for r in nm_runs)
+    ref = baselines.modal_reference(beam, csv)
     print(f"running {a.method} under a {a.cap:g} s cap ...", file=sys.stderr)
     st = baselines.stiff(beam, cart, method=a.method, rtol=a.rtol, atol=a.atol, cap=a.cap, y1=lambda t: float(y1(t)), form=a.form)
     fm = fmu_timing.measure(reps=a.fmpy_reps)
@@ -80,6 +82,7 @@ def main():
     rows = [
         ("plant, default fem (native)", plant["run_s"], plant["w_h2"], plant["wt_l2"], plant["tip_error"], 3.0),
         ("plant, fd 1/600, 301 modes (native)", plant_fd["run_s"], plant_fd["w_h2"], plant_fd["wt_l2"], plant_fd["tip_error"], 3.0),
+        ("reference: fd 1/600 exact in time (Python modal, 40 modes)", float("nan"), ref["w_h2"], ref["wt_l2"], float("nan"), 3.0),
         (nm.name, nm_wall, nm.w_h2, nm.wt_l2, nm.tip_error, 3.0),
         (st.name, st.wall, st.w_h2, st.wt_l2, st.tip_error, st.t_reached),
     ]
@@ -108,19 +111,23 @@ def main():
         print(f"{a.method}: stopped by the {a.cap:g} s cap at t = {st.t_reached:.4g} s after {st.steps} steps "
               f"(last step {st.extra.get('last_step', float('nan')):.2e} s; {st.extra['nfev']} f-evaluations, "
               f"{st.extra['nlu']} LU factorizations); simulated-time rate {rate:.2e} s/s")
-    print(f"\nFMU through fmpy (default experiment 0..4 s, 1 ms steps, {fm['steps']} doSteps):")
-    print(f"  simulate_fmu total {fm['simulate_fmu_s']:.3f} s (median of {a.fmpy_reps}), "
-          f"of which in fmi2DoStep {fm['in_dostep_s']:.3f} s ({fm['in_dostep_s'] / fm['simulate_fmu_s']:.0%}); "
-          f"Python/fmpy overhead {fm['simulate_fmu_s'] - fm['in_dostep_s']:.3f} s")
-    print(f"  one fmi2DoStep through ctypes: median {fm['dostep_median_us']:.2f} us; "
-          f"bare ctypes loop (doStep only) {fm['bare_loop_s']:.3f} s")
+    for label in ("fmpy_default", "step_1ms"):
+        m = fm[label]
+        print(f"\nFMU through fmpy, default experiment 0..4 s, communication step {m['communication_step_s'] * 1e3:g} ms "
+              f"({m['steps']} doSteps, {m['outputs_recorded']} outputs recorded):")
+        print(f"  simulate_fmu total {m['simulate_fmu_s'] * 1e3:.1f} ms (median of {a.fmpy_reps}), of which in fmi2DoStep "
+              f"{m['in_dostep_s'] * 1e3:.1f} ms ({m['in_dostep_s'] / m['simulate_fmu_s']:.0%}); the rest, "
+              f"{(m['simulate_fmu_s'] - m['in_dostep_s']) * 1e3:.1f} ms, is fmpy/Python and instantiation")
+        print(f"  one fmi2DoStep through ctypes: median {m['dostep_median_us']:.2f} us (p99 {m['dostep_p99_us']:.2f} us); "
+              f"bare ctypes loop {m['bare_loop_s'] * 1e3:.1f} ms")
     if a.json:
         a.json.parent.mkdir(parents=True, exist_ok=True)
         a.json.write_text(json.dumps(dict(
             plant=plant, plant_fd=plant_fd,
-            newmark=dict(nm.__dict__, wall=nm_wall, wall_min=nm_min, setup=nm_setup),
+            newmark=dict({k: v for k, v in nm.__dict__.items() if k != "extra"}, wall=nm_wall, wall_min=nm_min, setup=nm_setup),
             stiff={k: (float(v) if isinstance(v, (np.floating, float)) else v) for k, v in st.__dict__.items()},
             fmpy=fm,
+            fd_reference=dict(w_h2=ref["w_h2"], wt_l2=ref["wt_l2"]),
             ratios=dict(time=ratio_time, time_min=ratio_min, total=ratio_total, w_h2=ratio_h2, wt_l2=ratio_l2, tip=ratio_tip),
         ), indent=1, default=float))
 
