@@ -7,8 +7,15 @@ from the tip conditions (S(0) = m omega^2 u(0), M(0) = -J omega^2 u_x(0)) with s
 at rtol 1e-13, and finds the roots of D(omega) = uA(L) uB_x(L) - uB(L) uA_x(L) (clamp
 u(L) = u_x(L) = 0) by bracketing and Brent's method. The profile strings are read from the FMU.
 
-    python examples/eigenfrequencies.py
+    python examples/eigenfrequencies.py [--refine]
+
+--refine adds the fd grid refinement of the signed errors, from 1/200 to 1/2400 m: the
+discretization error C h^2 (constant C = error / h^2) and where round-off of the fd
+eigen-solution takes over (it grows like h^-4, the condition of the fd stiffness).
 """
+
+import argparse
+import sys
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -17,6 +24,7 @@ from scipy.optimize import brentq
 import beamfmu
 
 FD_INTERVALS = (150, 300, 600)  # grid steps 1/300, 1/600 (the paper's), 1/1200 m for L = 0.5 m
+REFINE_INTERVALS = (100, 150, 200, 300, 400, 600, 800, 1200)  # --refine: 1/200 .. 1/2400 m
 
 
 def bracket_values(length, m, J, rho, ei, omegas, steps=2000):
@@ -68,6 +76,9 @@ def shooting_oracle(length, m, J, rho, ei, count, omega_max=2000.0):
 
 
 def run(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--refine", action="store_true", help="fd grid refinement 1/200 .. 1/2400 m, signed errors")
+    args = p.parse_args([] if argv is None else argv)
     beam = beamfmu.Beam()
     length, m, J = beam.get(["beam.L", "beam.tipMass", "beam.tipInertia"])
     rho_s, ei_s = beam.get_string("beam.rho"), beam.get_string("beam.EI")
@@ -92,8 +103,26 @@ def run(argv=None):
     rel = {n: np.abs(columns[n] / oracle - 1.0) for n in names[1:]}
     for k in range(5):
         print(f"{k + 1:<5d}" + "".join(f"{rel[n][k]:16.2e}" for n in names[1:]))
-    return {"oracle": oracle, **{n: columns[n] for n in names[1:]}, "rel": rel}
+    result = {"oracle": oracle, **{n: columns[n] for n in names[1:]}, "rel": rel}
+    if args.refine:
+        result["refine"] = refine(length, oracle)
+    return result
+
+
+def refine(length, oracle):
+    """Signed relative error of fd modes 1-2 against the oracle, and error / h^2, per grid."""
+    print()
+    print("fd grid refinement: signed relative error (omega_fd - omega) / omega, and that divided by h^2 (h in m)")
+    print(f"{'intervals':>9s} {'h (m)':>10s} {'mode 1':>12s} {'mode1 / h^2':>12s} {'mode 2':>12s} {'mode2 / h^2':>12s}")
+    rows = []
+    for n in REFINE_INTERVALS:
+        h = length / n
+        w = beamfmu.omegas({"model.discretization": "fd", "model.elements": n}, 2)
+        e = w / oracle[:2] - 1.0
+        rows.append((n, h, e[0], e[1]))
+        print(f"{n:9d} {'1/%d' % round(1 / h):>10s} {e[0]:12.4e} {e[0] / h**2:12.4f} {e[1]:12.4e} {e[1] / h**2:12.4f}")
+    return rows
 
 
 if __name__ == "__main__":
-    run()
+    run(sys.argv[1:])
