@@ -1,11 +1,12 @@
 """How the cost of paper Example 1 grows with elements, modes and series terms.
 
-    CARGO_TARGET_DIR=target python tests/perf/scaling.py [--reps 5] [--png docs/perf_scaling.png]
+    CARGO_TARGET_DIR=target python tests/perf/scaling.py [--reps 7] [--png docs/perf_scaling.png]
 
 Every point is one run of fmu-src/beam/examples/example1_timing.rs (3 s at
-1 ms steps, planner-driven, median of `--reps`): the planner build, the plant
+1 ms steps, planner-driven): the planner build, the plant
 build (assembly + eigen-solution) and the run (3000 steps with one planner
-evaluation each and the tip output). Three sweeps, the others at their defaults:
+evaluation each and the tip output), each the minimum over `--reps` runs
+(the steadiest figure on a shared machine). Three sweeps, the others at their defaults:
   elements  Hermite cubics (degree 3), 16 modes, 25 ... 400 elements (2 DOFs each)
   modes     one element of degree 72 (71 DOFs), 4 ... 64 modes
   terms     the planner's series terms N = 1 ... 40 (N = 0 is refused: not converged), default fem
@@ -30,7 +31,7 @@ SWEEPS = {
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--reps", type=int, default=7)
     ap.add_argument("--png", type=pathlib.Path, default=HERE.parents[1] / "docs" / "perf_scaling.png")
     a = ap.parse_args()
 
@@ -42,8 +43,8 @@ def main():
         print("|---|---|---|---|---|---|---|---|---|")
         for x, r in results[sweep]:
             print(
-                f"| {x} | {r['dofs']} | {r['modes']} | {r['terms']} | {r['planner_build_s'] * 1e3:.2f} | "
-                f"{r['plant_build_s'] * 1e3:.2f} | {r['run_s'] * 1e3:.2f} | {r['w_h2']:.1e} | {r['tip_error']:.1e} |"
+                f"| {x} | {r['dofs']} | {r['modes']} | {r['terms']} | {r['planner_build_min_s'] * 1e3:.2f} | "
+                f"{r['plant_build_min_s'] * 1e3:.2f} | {r['run_min_s'] * 1e3:.2f} | {r['w_h2']:.1e} | {r['tip_error']:.1e} |"
             )
 
     import matplotlib
@@ -53,18 +54,18 @@ def main():
 
     fig, ax = plt.subplots(1, 3, figsize=(13, 4))
     e = results["elements"]
-    ax[0].loglog([r["dofs"] for _, r in e], [r["plant_build_s"] * 1e3 for _, r in e], "o-", label="plant build")
-    ax[0].loglog([r["dofs"] for _, r in e], [r["run_s"] * 1e3 for _, r in e], "s-", label="3 s run")
+    ax[0].loglog([r["dofs"] for _, r in e], [r["plant_build_min_s"] * 1e3 for _, r in e], "o-", label="plant build")
+    ax[0].loglog([r["dofs"] for _, r in e], [r["run_min_s"] * 1e3 for _, r in e], "s-", label="3 s run")
     ax[0].set_xlabel("DOFs (Hermite cubics, 2 per element)")
     ax[0].set_title("elements (16 modes)")
     m = results["modes"]
-    ax[1].loglog([x for x, _ in m], [r["run_s"] * 1e3 for _, r in m], "s-", label="3 s run")
-    ax[1].loglog([x for x, _ in m], [r["plant_build_s"] * 1e3 for _, r in m], "o-", label="plant build")
+    ax[1].loglog([x for x, _ in m], [r["run_min_s"] * 1e3 for _, r in m], "s-", label="3 s run")
+    ax[1].loglog([x for x, _ in m], [r["plant_build_min_s"] * 1e3 for _, r in m], "o-", label="plant build")
     ax[1].set_xlabel("retained modes (71 DOFs)")
     ax[1].set_title("modes")
     t = results["terms"]
-    ax[2].plot([x for x, _ in t], [r["planner_build_s"] * 1e3 for _, r in t], "^-", label="planner build")
-    ax[2].plot([x for x, _ in t], [r["run_s"] * 1e3 for _, r in t], "s-", label="3 s run")
+    ax[2].plot([x for x, _ in t], [r["planner_build_min_s"] * 1e3 for _, r in t], "^-", label="planner build")
+    ax[2].plot([x for x, _ in t], [r["run_min_s"] * 1e3 for _, r in t], "s-", label="3 s run")
     ax[2].set_xlabel("series terms N")
     ax[2].set_title("series terms (default fem)")
     from matplotlib.ticker import NullFormatter, ScalarFormatter
@@ -78,7 +79,7 @@ def main():
         axis.set_ylabel("wall time, ms")
         axis.grid(True, which="both", alpha=0.3)
         axis.legend()
-    fig.suptitle("Paper Example 1, 3 s at 1 ms steps: cost against model size (median of %d runs)" % a.reps)
+    fig.suptitle("Paper Example 1, 3 s at 1 ms steps: cost against model size (minimum of %d runs)" % a.reps)
     fig.tight_layout()
     a.png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(a.png, dpi=110)

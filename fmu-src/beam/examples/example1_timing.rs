@@ -5,7 +5,8 @@
 //! runs `[0, 3]` at 1 ms communication steps (one planner evaluation per step,
 //! the tip position read every step into a preallocated buffer) `--reps` times
 //! and prints one JSON object: median and minimum wall times of the planner
-//! build, plant build and run (s), then the residuals at `t = 3`
+//! build, plant build and run (s; the minimum is the steadier figure on a
+//! shared machine), then the residuals at `t = 3`
 //! (`||w(.,3)||_H2`, `||w_t(.,3)||_L2`) and `max |tip - y1|` over the
 //! communication points (computed after the timed loop).
 //!
@@ -161,7 +162,8 @@ fn main() {
     let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     println!(
         "{{\"discretization\": \"{:?}\", \"dofs\": {}, \"modes\": {}, \"terms\": {}, \"step\": {}, \"steps\": {}, \"reps\": {}, \
-\"planner_build_s\": {:e}, \"plant_build_s\": {:e}, \"run_s\": {:e}, \"run_min_s\": {:e}, \
+\"planner_build_s\": {:e}, \"planner_build_min_s\": {:e}, \"plant_build_s\": {:e}, \"plant_build_min_s\": {:e}, \
+\"run_s\": {:e}, \"run_min_s\": {:e}, \
 \"cart_fallbacks\": {}, \"w_h2\": {:e}, \"wt_l2\": {:e}, \"tip_error\": {:e}, \"time_end\": {}}}",
         o.discretization,
         p.dofs(),
@@ -171,7 +173,9 @@ fn main() {
         steps,
         o.reps,
         median(&mut t_planner),
+        min(&t_planner),
         median(&mut t_plant),
+        min(&t_plant),
         median(&mut t_run.clone()),
         min(&t_run),
         fallbacks,
