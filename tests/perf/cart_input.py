@@ -10,6 +10,7 @@ import io
 import os
 import pathlib
 import subprocess
+import sys
 
 import numpy as np
 from scipy.interpolate import BPoly
@@ -22,11 +23,27 @@ def cargo_env():
     return dict(os.environ, CARGO_TARGET_DIR=str(TARGET))
 
 
+_built = set()
+
+
+def ensure_binary(path, cargo_args):
+    """Build `path` with `cargo build --release -q <cargo_args>` once per process (a no-op
+    when it is up to date); if cargo fails but an older binary exists, use that one
+    with a warning (another edit in the workspace may be half done)."""
+    if path in _built:
+        return path
+    done = subprocess.run(["cargo", "build", "-q", "--release", *cargo_args], cwd=ROOT, env=cargo_env())
+    if done.returncode != 0:
+        if not path.exists():
+            raise RuntimeError(f"cargo build {' '.join(cargo_args)} failed and {path} does not exist")
+        print(f"warning: cargo build failed, using the existing {path}", file=sys.stderr)
+    _built.add(path)
+    return path
+
+
 def plan_csv(dt, to=None, extra=()):
     """Run `beam-plan` (paper Example 1 by default) and return its columns as a dict of arrays."""
-    exe = TARGET / "release" / "beam-plan"
-    if not exe.exists():
-        subprocess.run(["cargo", "build", "-q", "--release", "-p", "planner", "--bin", "beam-plan"], cwd=ROOT, env=cargo_env(), check=True)
+    exe = ensure_binary(TARGET / "release" / "beam-plan", ["-p", "planner", "--bin", "beam-plan"])
     cmd = [str(exe), "--dt", repr(dt)]
     if to is not None:
         cmd += ["--to", repr(to)]

@@ -12,7 +12,7 @@ Rows, each with wall time and the residual at t = 3 (the exact answer is zero):
 and the FMU through fmpy: simulate_fmu of the default experiment (0..4 s, 1 ms), and
 the time spent inside fmi2DoStep measured by a ctypes loop, the rest being Python.
 Needs the beam-plan binary, the example binary and the packaged FMU; builds the
-first two with cargo when missing (`cargo run -p packaging --release` for the FMU).
+first two with cargo (`cargo run -p packaging --release` for the FMU).
 """
 
 import argparse
@@ -21,7 +21,6 @@ import pathlib
 import statistics
 import subprocess
 import sys
-import time
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
@@ -37,13 +36,7 @@ EXAMPLE = cart_input.TARGET / "release" / "examples" / "example1_timing"
 
 
 def native(*args, reps=21):
-    if not EXAMPLE.exists():
-        subprocess.run(
-            ["cargo", "build", "-q", "--release", "-p", "beam", "--example", "example1_timing"],
-            cwd=cart_input.ROOT,
-            env=cart_input.cargo_env(),
-            check=True,
-        )
+    cart_input.ensure_binary(EXAMPLE, ["-p", "beam", "--example", "example1_timing"])
     out = subprocess.run([str(EXAMPLE), "--reps", str(reps), *args], check=True, capture_output=True, text=True)
     return json.loads(out.stdout)
 
@@ -86,8 +79,8 @@ def main():
         (nm.name, nm_wall, nm.w_h2, nm.wt_l2, nm.tip_error, 3.0),
         (st.name, st.wall, st.w_h2, st.wt_l2, st.tip_error, st.t_reached),
     ]
-    print(f"\nPaper Example 1 (f^10, T = 3 s), residual at t = 3\n")
-    print(f"| run | wall s | reached t s | ||w||_H2 | ||w_t||_L2 | max |tip - y1| m |")
+    print("\nPaper Example 1 (f^10, T = 3 s), residual at t = 3\n")
+    print("| run | wall s | reached t s | ||w||_H2 | ||w_t||_L2 | max |tip - y1| m |")
     print("|---|---|---|---|---|---|")
     for name, wall, h2, l2, tip, reached in rows:
         print(f"| {name} | {wall:.3g} | {reached:.4g} | {h2:.2e} | {l2:.2e} | {tip:.2e} |")
