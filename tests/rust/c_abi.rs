@@ -395,7 +395,6 @@ fn child_process_harness_reports_a_good_run() {
 /// beam on the default fd grid (1/600 m). The FMU must refuse such values with an error naming
 /// the parameter.
 #[test]
-#[ignore = "known bug: unbounded model.elements aborts the host (allocation failure); run with --ignored"]
 fn huge_discretizations_are_refused_not_an_abort() {
     for args in [
         ["model.discretization=fd", "model.elements=100000"],
@@ -406,8 +405,12 @@ fn huge_discretizations_are_refused_not_an_abort() {
         let (alive, stdout, stderr) = child(&[args[0], args[1], "--steps", "1"]);
         let tail: String = stderr.lines().take(3).collect::<Vec<_>>().join("\n");
         assert!(alive, "{args:?}: the host process died: {tail}");
+        // Refused by the setter (model.elements beyond its declared max) or at exit of
+        // initialization (the model's size check), with the parameter named.
+        let refused_by_setter = stdout.contains(&format!("set {}: 3", args[1].replace('=', " = ")));
+        let refused_at_exit = stdout.contains("exitInitializationMode: 3");
         assert!(
-            stdout.contains("exitInitializationMode: 3")
+            (refused_by_setter || refused_at_exit)
                 && (stdout.contains("model.elements") || stdout.contains("beam.L")),
             "{args:?}: {stdout}"
         );

@@ -14,8 +14,8 @@
 //!   a truncated serialized state;
 //! - every Real a successful getter returns is finite.
 //!
-//! Resealed bit-flipped bodies (valid checksum, corrupted payload) are off by default while the
-//! unbounded-`model.elements` bug stands; `FMU_FUZZ_RESEALED=1` turns them on.
+//! Resealed bit-flipped bodies (valid checksum, corrupted payload) are generated too
+//! (`FMU_FUZZ_RESEALED=0` turns them off).
 //!
 //! Size: about `FMU_FUZZ_CALLS` FMI calls in total (default 20,000, the `make test` run); the
 //! generator is seeded with `FMU_FUZZ_SEED` (default 0, so a run is reproducible). The long run:
@@ -43,12 +43,12 @@ fn total_calls() -> usize {
         .unwrap_or(20_000)
 }
 
-/// Whether to deserialize validly sealed envelopes around bit-flipped bodies
-/// (`FMU_FUZZ_RESEALED=1`). Off by default while a known bug stands: a flipped bit in the
-/// serialized `model.elements` asks the rebuild for gigabytes and the failed allocation aborts
-/// the process (see `c_abi.rs`, `huge_discretizations_are_refused_not_an_abort`).
+/// Whether to deserialize validly sealed envelopes around bit-flipped bodies (default; off with
+/// `FMU_FUZZ_RESEALED=0`). A flipped bit in a serialized `model.elements` or `beam.L` once asked
+/// the rebuild for gigabytes and aborted the process; the model now refuses more than
+/// `MAX_DOFS` degrees of freedom (`c_abi.rs`, `huge_discretizations_are_refused_not_an_abort`).
 fn resealed_bodies() -> bool {
-    std::env::var("FMU_FUZZ_RESEALED").is_ok_and(|v| v == "1")
+    std::env::var("FMU_FUZZ_RESEALED").map_or(true, |v| v != "0")
 }
 
 /// One generated FMI call; selectors are resolved against the model description at run time.

@@ -2,7 +2,9 @@
 //! initialization, the modal state, and the outputs computed from them.
 
 use crate::params::Params;
-use crate::variables::{Output, OMEGAS, OUTPUTS, PAPER_FD_STEP, SHAPE_INTERVALS, SHAPE_V0};
+use crate::variables::{
+    Output, MAX_DOFS, OMEGAS, OUTPUTS, PAPER_FD_STEP, SHAPE_INTERVALS, SHAPE_V0,
+};
 use beam::{
     BeamError, BeamProperties, Cart, Discretization, ModalState, Plant, PlantConfig, Sensor,
     Stepper, CART_DERIVATIVES,
@@ -190,6 +192,25 @@ impl Sim {
                 ))
             }
         };
+        let (dofs, size_parameter) = match discretization {
+            Discretization::Fem { elements, degree } => (
+                elements.saturating_mul(degree.saturating_sub(1)),
+                "model.elements",
+            ),
+            Discretization::Fd { intervals } if elements == 0 => {
+                (intervals.saturating_add(2), "beam.L")
+            }
+            Discretization::Fd { intervals } => (intervals.saturating_add(2), "model.elements"),
+        };
+        if dofs > MAX_DOFS {
+            return Err(parameter(
+                size_parameter,
+                format!(
+                    "the {} model would have {dofs} degrees of freedom, at most {MAX_DOFS} are supported",
+                    p.discretization
+                ),
+            ));
+        }
         let plant_config = PlantConfig {
             discretization,
             modes: count("model.modes", p.modes)?,

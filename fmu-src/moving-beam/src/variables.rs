@@ -184,6 +184,10 @@ const fn omega(name: &'static str, k: u32, description: &'static str) -> Variabl
 /// Default `model.elements`: 0 selects the discretization's own default (fem: one element of
 /// degree `model.degree`; fd: the paper's grid step 1/600 m).
 pub const AUTO_ELEMENTS: i32 = 0;
+/// Largest discretization (degrees of freedom) the FMU builds: the dense eigen-solution of a
+/// 1500-DOF model takes seconds and 100 MB; a larger request is refused at initialization
+/// instead of exhausting the importer's memory.
+pub const MAX_DOFS: usize = 1500;
 /// The paper's finite-difference grid step (Sec. 6.1), m.
 pub const PAPER_FD_STEP: f64 = 1.0 / 600.0;
 
@@ -198,9 +202,9 @@ static VARIABLES: [Variable; 66] = [
     param("beam.EI", vr::EI, "Flexural rigidity EI(x) in N.m2, an expression in x (m)", Kind::String { start: Some("0.29*(1+3*x)") }),
     param("beam.damping", vr::DAMPING, "Modal damping ratio of every mode, in [0, 1)", Kind::real(Some(0.0), None)),
     param("model.discretization", vr::DISCRETIZATION, "Spatial model: fem (high-order finite elements) or fd (the paper's finite differences)", Kind::String { start: Some("fem") }),
-    param("model.elements", vr::ELEMENTS, "fem elements or fd grid intervals; 0 = default (fem: 1 element, fd: grid step 1/600 m)", Kind::integer(Some(AUTO_ELEMENTS))),
-    param("model.degree", vr::DEGREE, "Polynomial degree of the fem elements (3 = Hermite cubics)", Kind::integer(Some(PlantConfig::DEFAULT_DEGREE as i32))),
-    param("model.modes", vr::MODES, "Retained modes", Kind::integer(Some(PlantConfig::DEFAULT_MODES as i32))),
+    param("model.elements", vr::ELEMENTS, "fem elements or fd grid intervals; 0 = default (fem: 1 element, fd: grid step 1/600 m)", Kind::Integer { start: Some(AUTO_ELEMENTS), min: Some(0), max: Some(MAX_DOFS as i32) }),
+    param("model.degree", vr::DEGREE, "Polynomial degree of the fem elements (3 = Hermite cubics)", Kind::Integer { start: Some(PlantConfig::DEFAULT_DEGREE as i32), min: Some(3), max: Some(80) }),
+    param("model.modes", vr::MODES, "Retained modes", Kind::Integer { start: Some(PlantConfig::DEFAULT_MODES as i32), min: Some(1), max: Some(MAX_DOFS as i32) }),
     param("model.staticCorrection", vr::STATIC_CORRECTION, "Mode-acceleration correction of the truncated modes", Kind::Boolean { start: Some(true) }),
     param("planner.drivesCart", vr::DRIVES_CART, "true: the cart follows the planned f exactly; false: the cart motion comes from the cart.* inputs", Kind::Boolean { start: Some(true) }),
     param("planner.t0", vr::T0, "Start of the move", real(0.0, "s")),
