@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 CARGO ?= cargo
 FMU := target/fmu/MovingCantileverBeam.fmu
 
-.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench examples soak clean
+.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench examples soak perf fuzz-long clean
 
 sysdeps:
 	@bash .ci/sysdeps.sh
@@ -50,9 +50,24 @@ soak:
 # Every example script (figures in out/); docs/RESULTS.md says which figures it embeds.
 examples: venv fmu
 	for a in "" --fd; do $(PY) examples/paper_example1.py $$a && $(PY) examples/paper_example2.py $$a || exit 1; done
+	$(PY) examples/paper_example2.py --fd --modes 301
+	$(PY) examples/paper_example2.py --modes 8
+	$(PY) examples/paper_example2.py --modes 30
 	$(PY) examples/approximate_controllability.py
 	$(PY) examples/drive_table.py
-	$(PY) examples/eigenfrequencies.py
+	$(PY) examples/eigenfrequencies.py --refine
+
+# The side-by-side comparison with the paper-style baselines and the scaling sweep of
+# docs/PERFORMANCE.md (about 5 minutes; the stiff-solver baseline runs under a 120 s cap).
+perf: venv fmu
+	$(PY) -m pytest -q -s tests/perf
+	mkdir -p out
+	$(PY) tests/perf/side_by_side.py --json out/perf.json
+	$(PY) tests/perf/scaling.py
+
+# The long call-sequence fuzz of docs/RELIABILITY.md (about 1e6 FMI calls, a few minutes).
+fuzz-long: fmu
+	FMU_FUZZ_CALLS=1000000 FMU_FUZZ_SEED=1 $(CARGO) test -p fmu-e2e --release --test call_fuzz -- --nocapture
 
 clean:
 	rm -rf target out $(VENV)

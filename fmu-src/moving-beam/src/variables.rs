@@ -209,7 +209,7 @@ static VARIABLES: [Variable; 66] = [
     param("planner.drivesCart", vr::DRIVES_CART, "true: the cart follows the planned f exactly; false: the cart motion comes from the cart.* inputs", Kind::Boolean { start: Some(true) }),
     param("planner.t0", vr::T0, "Start of the move", real(0.0, "s")),
     param("planner.T", vr::T, "Duration of the move", real(3.0, "s")),
-    param("planner.s", vr::S, "Gevrey order of the bump, in (1, 2)", Kind::real(Some(1.5), None)),
+    param("planner.s", vr::S, "Gevrey order of the bump, in [1.05, 2)", Kind::real(Some(1.5), None)),
     param("planner.N", vr::N, "Series terms of the planned input f^N", Kind::Integer { start: Some(10), min: Some(0), max: Some(MAX_TERMS as i32) }),
     param("planner.y0", vr::Y0, "Flat output before the move, an expression in t (s), evaluated at t - t0", Kind::String { start: Some("0.3") }),
     param("planner.yT", vr::YT, "Flat output after the move, an expression in t (s), evaluated at t - t0 - T", Kind::String { start: Some("0") }),
