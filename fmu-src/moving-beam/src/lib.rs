@@ -219,7 +219,14 @@ impl Model for MovingBeam {
             )));
         }
         let (params, mut rest) = Params::read(rest)?;
-        let mut real = || take::<8>(&mut rest).map(f64::from_le_bytes);
+        let mut real = || {
+            let x = take::<8>(&mut rest).map(f64::from_le_bytes)?;
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(ModelError::State(format!("cart input {x} is not finite")))
+            }
+        };
         let inputs = CartInputs {
             position: real()?,
             velocity: real()?,
@@ -250,6 +257,9 @@ impl Model for MovingBeam {
                 sim.restore(state)?;
                 model.sim = Some(sim);
                 model.refresh_outputs();
+                if let Some(x) = model.outputs.iter().find(|x| !x.is_finite()) {
+                    return Err(ModelError::State(format!("the state gives the output {x}")));
+                }
                 return Ok(model);
             }
             b => return Err(ModelError::State(format!("bad phase byte {b}"))),

@@ -203,8 +203,24 @@ impl Params {
         {
             let r = v.value_reference;
             match v.kind {
-                Kind::Real { .. } => p.set_real(r, f64::from_le_bytes(take(&mut bytes)?))?,
-                Kind::Integer { .. } => p.set_integer(r, i32::from_le_bytes(take(&mut bytes)?))?,
+                // The values pass the checks the layer applies to setters.
+                Kind::Real { min, max, .. } => {
+                    let x = f64::from_le_bytes(take(&mut bytes)?);
+                    let in_range = x.is_finite()
+                        && min.is_none_or(|lo| x >= lo)
+                        && max.is_none_or(|hi| x <= hi);
+                    if !in_range {
+                        return Err(ModelError::State(format!("{}: bad value {x}", v.name)));
+                    }
+                    p.set_real(r, x)?
+                }
+                Kind::Integer { min, max, .. } => {
+                    let x = i32::from_le_bytes(take(&mut bytes)?);
+                    if min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi) {
+                        return Err(ModelError::State(format!("{}: bad value {x}", v.name)));
+                    }
+                    p.set_integer(r, x)?
+                }
                 Kind::Boolean { .. } => {
                     let [b] = take::<1>(&mut bytes)?;
                     if b > 1 {

@@ -286,6 +286,15 @@ impl Sim {
                 self.plant.modes()
             )));
         }
+        let finite = state.time.is_finite()
+            && state
+                .eta
+                .iter()
+                .chain(&state.eta_dot)
+                .all(|x| x.is_finite());
+        if !finite {
+            return Err(ModelError::State("modal state is not finite".into()));
+        }
         let t = state.time;
         self.state = state;
         self.planner.input_derivatives(t, &mut self.ff);
