@@ -1,5 +1,8 @@
 """End-to-end tests of MovingCantileverBeam.fmu through fmpy (issue 4)."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
@@ -281,3 +284,42 @@ def test_bad_call_returns_error_and_process_lives(beam_md, beam_dir, case):
     print(f"{case}: {errors}")
     assert errors, "an fmi2Error must come with a logged message"
     inst.slave.freeInstance()
+
+
+def test_fmpy_info_lists_the_variables(beam_fmu):
+    out = subprocess.run(
+        [sys.executable, "-m", "fmpy", "info", str(beam_fmu)], capture_output=True, text=True, check=True
+    ).stdout
+    assert "MovingCantileverBeam" in out and "Co-Simulation" in out
+    for name in ("cart.acceleration", "tip.position", "ff.position", "base.force", "shape.w10"):
+        assert name in out
+
+
+DIGEST = """
+import hashlib, sys
+import subprocess
+import sys
+
+import numpy as np
+from fmpy import simulate_fmu
+from fmpy import read_model_description
+md = read_model_description(sys.argv[1])
+outs = [v.name for v in md.modelVariables if v.causality == "output"]
+params = {"planner.y0": "1 + 10*t^2*exp(-2*t)"} if sys.argv[2] == "ex2" else {}
+res = simulate_fmu(sys.argv[1], start_values=params, output=outs, output_interval=1e-3)
+data = np.column_stack([res[n] for n in outs])
+assert np.all(np.isfinite(data))
+print(hashlib.sha256(data.tobytes()).hexdigest())
+"""
+
+
+@pytest.mark.parametrize("example", ["ex1", "ex2"])
+def test_bitwise_identical_across_processes(beam_fmu, example):
+    digests = {
+        subprocess.run(
+            [sys.executable, "-c", DIGEST, str(beam_fmu), example], capture_output=True, text=True, check=True
+        ).stdout.strip()
+        for _ in range(2)
+    }
+    print(f"{example}: sha256 of every output at every 1 ms step: {digests}")
+    assert len(digests) == 1
