@@ -51,11 +51,13 @@ pub enum CallError {
         /// Current state.
         state: State,
     },
-    /// A Real value is NaN.
-    #[error("variable {name}: NaN is not a valid value")]
-    NaN {
+    /// A Real value is NaN or infinite.
+    #[error("variable {name}: {value} is not a valid value (it must be finite)")]
+    NotFinite {
         /// Variable name.
         name: &'static str,
+        /// The value given.
+        value: f64,
     },
     /// A value is outside the declared `min`/`max`.
     #[error("variable {name}: value {value} outside [{min}, {max}]")]
@@ -436,8 +438,11 @@ impl<M: Model> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
         for (vr, x) in vrs.iter().zip(values) {
             let v = self.settable_var(*vr, VarType::Real)?;
-            if x.is_nan() {
-                return Err(CallError::NaN { name: v.name });
+            if !x.is_finite() {
+                return Err(CallError::NotFinite {
+                    name: v.name,
+                    value: *x,
+                });
             }
             if let Kind::Real { min, max, .. } = v.kind {
                 let (lo, hi) = (
@@ -542,9 +547,9 @@ impl<M: Model> Instance<M> {
         let max = M::DEFINITION.info.max_input_derivative_order;
         for ((vr, order), x) in vrs.iter().zip(orders).zip(values) {
             Self::derivative_var(*vr, *order, Causality::Input, max)?;
-            if x.is_nan() {
+            if !x.is_finite() {
                 let name = M::DEFINITION.variable(*vr).map_or("?", |v| v.name);
-                return Err(CallError::NaN { name });
+                return Err(CallError::NotFinite { name, value: *x });
             }
         }
         for ((vr, order), x) in vrs.iter().zip(orders).zip(values) {

@@ -50,7 +50,7 @@ pub enum ModelError {
 ///
 /// - setters: parameters (`fixed` or `tunable`, `initial` exact/approx) and inputs in the
 ///   instantiated and initialization states; after initialization only `tunable` parameters and
-///   inputs. Calculated parameters, outputs and locals are never set. Reals are never NaN and are
+///   inputs. Calculated parameters, outputs and locals are never set. Reals are always finite and are
 ///   within `min`/`max` when declared; Integers within bounds when declared.
 /// - getters: every variable, in initialization mode and after (outputs in initialization mode
 ///   must return values consistent with the parameters set so far, or their start values).
