@@ -35,6 +35,9 @@
 //! quadratic `a2 K_p^2 - a1 K_p + a0 = 0` for `K_p` needs `a1^2 >= 4 a0 a2`); `p = 4` is the
 //! fastest realisable one for a given dominant pole. Each gain can be overridden.
 
+/// Most RK4 substeps one communication step may take (bounds the time of one `fmi2DoStep`).
+pub const MAX_SUBSTEPS: usize = 10_000_000;
+
 /// Why a servo configuration is unusable; each variant carries the offending values.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ServoError {
@@ -80,6 +83,18 @@ pub enum ServoError {
         what: &'static str,
         /// Its value.
         value: f64,
+    },
+    /// One communication step would need more than [`MAX_SUBSTEPS`] substeps.
+    #[error(
+        "a step of {step} s needs more than {} substeps of at most {max_substep} s \
+         (gains or friction slope too large for the cart mass)",
+        MAX_SUBSTEPS
+    )]
+    TooManySubsteps {
+        /// Communication step, s.
+        step: f64,
+        /// Largest substep, s.
+        max_substep: f64,
     },
     /// The largest substep must be finite and > 0.
     #[error("largest substep must be finite and > 0 s, got {0}")]
@@ -339,9 +354,17 @@ impl Axis {
     }
 
     /// Advance `s` by `h` (s, > 0) with `n = ceil(h / max_substep)` classical RK4 substeps; the
-    /// inputs `u` are those at the start of the step. No allocation.
-    pub fn step(&self, s: &mut AxisState, u: &Inputs, h: f64) {
-        let n = (h / self.max_substep).ceil().max(1.0) as usize;
+    /// inputs `u` are those at the start of the step. No allocation. Refuses (state unchanged) a
+    /// step that needs more than [`MAX_SUBSTEPS`] substeps.
+    pub fn step(&self, s: &mut AxisState, u: &Inputs, h: f64) -> Result<(), ServoError> {
+        let substeps = (h / self.max_substep).ceil().max(1.0);
+        if substeps.is_nan() || substeps > MAX_SUBSTEPS as f64 {
+            return Err(ServoError::TooManySubsteps {
+                step: h,
+                max_substep: self.max_substep,
+            });
+        }
+        let n = substeps as usize;
         let dt = h / n as f64;
         let axpy = |s: &AxisState, k: &AxisState, a: f64| AxisState {
             x: s.x + a * k.x,
@@ -358,5 +381,6 @@ impl Axis {
             s.v += dt / 6.0 * (k1.v + 2.0 * (k2.v + k3.v) + k4.v);
             s.z += dt / 6.0 * (k1.z + 2.0 * (k2.z + k3.z) + k4.z);
         }
+        Ok(())
     }
 }

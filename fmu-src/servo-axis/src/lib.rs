@@ -69,7 +69,7 @@ fn parameter_error(e: ServoError) -> ModelError {
             "velocityFeedforward" => "servo.velocityFeedforward",
             _ => "servo.accelerationFeedforward",
         },
-        ServoError::Substep(_) => "model.maxSubstep",
+        ServoError::Substep(_) | ServoError::TooManySubsteps { .. } => "model.maxSubstep",
     };
     ModelError::Parameter {
         name,
@@ -280,7 +280,12 @@ impl Model for ServoAxis {
             reason: "the model is not initialized".into(),
         })?;
         let mut next = self.state;
-        axis.step(&mut next, &self.inputs, h);
+        axis.step(&mut next, &self.inputs, h)
+            .map_err(|e| ModelError::Step {
+                time: t,
+                step: h,
+                reason: e.to_string(),
+            })?;
         if ![next.x, next.v, next.z].iter().all(|x| x.is_finite()) {
             return Err(ModelError::Step {
                 time: t,

@@ -34,7 +34,7 @@ fn run(axis: &Axis, inputs: &Inputs, h: f64, steps: usize, mut each: impl FnMut(
     let mut s = AxisState::default();
     let mut u = *inputs;
     for k in 0..steps {
-        axis.step(&mut s, &u, h);
+        axis.step(&mut s, &u, h).unwrap();
         u = u.advanced(h);
         each((k + 1) as f64 * h, &s);
     }
@@ -177,7 +177,7 @@ fn saturated_motor_matches_constant_force_with_viscous_drag() {
         let snap = axis.eval(&s, &u, 0.0);
         assert!(snap.force.abs() <= fmax);
         assert_eq!(snap.force, fmax, "saturated at step {k}");
-        axis.step(&mut s, &u, h);
+        axis.step(&mut s, &u, h).unwrap();
         let t = (k + 1) as f64 * h;
         let tc = c / MASS;
         let x = fmax / c * (t - (1.0 - (-tc * t).exp()) / tc);
@@ -220,7 +220,7 @@ fn coasting_cart_decelerates_by_viscous_and_coulomb_friction() {
     let mut worst: f64 = 0.0;
     let h = 1e-2;
     for k in 0..100 {
-        axis.step(&mut s, &Inputs::default(), h);
+        axis.step(&mut s, &Inputs::default(), h).unwrap();
         let t = (k + 1) as f64 * h;
         let v = (v0 + fc / c) * (-c * t / MASS).exp() - fc / c;
         worst = worst.max((s.v - v).abs());
