@@ -243,7 +243,7 @@ impl Sim {
         }
 
         let mut ff = [0.0; FF_DERIVATIVES];
-        planner.input_derivatives(start_time, &mut ff);
+        let ff_tip = planner.input_derivatives_and_tip(start_time, &mut ff).1;
         let state = plant.initial_state(
             start_time,
             &|x| {
@@ -254,7 +254,7 @@ impl Sim {
             ff[1],
         );
         let stepper = Stepper::new(&plant);
-        let mut sim = Sim {
+        Ok(Sim {
             events: [p.t0, p.t0 + p.duration],
             planner,
             plant,
@@ -264,17 +264,14 @@ impl Sim {
             shape,
             drives_cart: p.drives_cart,
             ff,
-            ff_tip: [0.0; 2],
+            ff_tip,
             omegas,
-        };
-        sim.update_plan(start_time);
-        Ok(sim)
+        })
     }
 
-    /// Planned tip values at `t` (the derivatives `ff` are already at `t`).
+    /// The planned input's derivatives and tip values at `t`.
     fn update_plan(&mut self, t: f64) {
-        let s = self.planner.sample(t);
-        self.ff_tip = [s.tip_position, s.tip_rotation];
+        self.ff_tip = self.planner.input_derivatives_and_tip(t, &mut self.ff).1;
     }
 
     /// Replace the modal state (FMU state restore); the planned input follows its time.
@@ -297,7 +294,6 @@ impl Sim {
         }
         let t = state.time;
         self.state = state;
-        self.planner.input_derivatives(t, &mut self.ff);
         self.update_plan(t);
         Ok(())
     }
@@ -315,8 +311,10 @@ impl Sim {
         self.state.time = t;
         if self.drives_cart {
             let planner = &self.planner;
+            let mut tip = self.ff_tip;
             let mut accel = |tau: f64, out: &mut [f64]| {
-                planner.input_derivatives(tau, out);
+                // The last call is at the step end: its tip values are the outputs'.
+                tip = planner.input_derivatives_and_tip(tau, out).1;
             };
             let mut from = t;
             for cut in self.events.into_iter().chain([end]) {
@@ -327,6 +325,7 @@ impl Sim {
                     from = cut;
                 }
             }
+            self.ff_tip = tip;
         } else if inputs.snap == 0.0 {
             self.plant
                 .step_linear(
@@ -348,15 +347,13 @@ impl Sim {
         }
         self.state.time = end;
         match self.stepper.cart_at(end) {
-            // The smooth step's last callback was at `end`: reuse it (f^(5) is not an output).
+            // The smooth step's last callback was at `end` (bitwise): reuse its cart motion and
+            // tip values (f^(5) is not an output).
             Some(c) if self.drives_cart => {
                 self.ff = [c.position, c.velocity, c.acceleration, c.jerk, c.snap, 0.0];
             }
-            _ => {
-                self.planner.input_derivatives(end, &mut self.ff);
-            }
+            _ => self.update_plan(end),
         }
-        self.update_plan(end);
         Ok(())
     }
 

@@ -318,8 +318,14 @@ impl Planner {
     /// `f, f', f'', ...` into `out` (up to `out.len() - 1`); returns how many entries are valid:
     /// `min(out.len(), max_derivative_order() + 1)`; entries above are set to 0. No allocation.
     pub fn input_derivatives(&self, t: f64, out: &mut [f64]) -> usize {
+        self.input_derivatives_and_tip(t, out).0
+    }
+
+    /// [`Self::input_derivatives`] and, from the same jet of `y`, the planned tip position and
+    /// rotation `[y1, y2]` at `t` (one jet evaluation instead of two with [`Self::sample`]).
+    pub fn input_derivatives_and_tip(&self, t: f64, out: &mut [f64]) -> (usize, [f64; 2]) {
         let valid = out.len().min(self.max_derivative_order() + 1);
-        let order = 2 * self.config.n_terms + valid.saturating_sub(1);
+        let order = 2 * self.config.n_terms + valid.saturating_sub(1).max(2);
         let y = self.flat_output_jet(t, order);
         for (n, o) in out.iter_mut().enumerate() {
             *o = if n < valid {
@@ -330,7 +336,13 @@ impl Planner {
                 0.0
             };
         }
-        valid
+        let mut tip = [0.0; 2];
+        for l in 0..=self.config.n_terms {
+            let y2l = self.d(&y, 2 * l);
+            tip[0] += self.b[l] * y2l;
+            tip[1] -= self.a[l] * y2l;
+        }
+        (valid, tip)
     }
 
     /// `d_l^{(nx)}(x)` for `l <= N`, `nx <= 3`.
