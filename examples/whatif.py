@@ -176,7 +176,8 @@ def plot(out, sweep, cases, results):
     else:
         ax.semilogy(x, np.maximum(energy, 1e-40), "o")
     ax.set_xlabel(n1)
-    ax.set_ylabel("residual vibration energy (J), max over the other parameters")
+    ax.set_ylabel("residual vibration energy (J)")
+    ax.set_title("max over the other swept parameters", fontsize=9)
     fig.tight_layout()
     fig.savefig(out / "whatif.png", dpi=120)
     if len(sweep) >= 2:
