@@ -127,38 +127,50 @@ def simulate(h=1e-3, stop=4.0, scheme="jacobi", beam=None, servo=None, fmu_dir=F
         s = units["servo"].instance("servo", dict(servo or {}), stop=None)
         b = units["beam"].instance("beam", {**BEAM_COUPLED, **(beam or {})}, stop=None)
         comps = {"servo": s, "beam": b}
+        # Value references per source (outputs) and destination (inputs), in CONNECTIONS order,
+        # so each exchange is one getReal per source and one setReal per destination.
+        outs = {c: [comps[c].vr(o) for src, o, _, _ in CONNECTIONS if src == c] for c in comps}
+        keys = {c: [(src, o) for src, o, _, _ in CONNECTIONS if src == c] for c in comps}
+        ins = {c: [(comps[c].vr(i), (src, o)) for src, o, dst, i in CONNECTIONS if dst == c]
+               for c in comps}
+        rec = {c: [comps[c].vr(n) for n in RECORD[c]] for c in comps}
+
+        def read_outputs():
+            for c in comps:
+                value.update(zip(keys[c], comps[c].fmu.getReal(outs[c])))
+
+        def write_inputs(c):
+            comps[c].fmu.setReal([r for r, _ in ins[c]], [value[k] for _, k in ins[c]])
+
         # Connector values at the current communication point (the outputs at t = start).
-        value = {(c, n): comps[c].reals([n])[0] for c, n, _, _ in CONNECTIONS}
+        value = {}
+        read_outputs()
         rows, t = [], 0.0
         acc_vr = b.vr("cart.acceleration")
         while t < stop:
             if scheme == "jacobi":
-                for src, out, dst, inp in CONNECTIONS:
-                    comps[dst].set(inp, value[(src, out)])
+                write_inputs("servo")
+                write_inputs("beam")
                 s.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
                 b.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             elif scheme == "gauss-seidel":
-                for src, out, dst, inp in CONNECTIONS:
-                    if dst == "servo":
-                        s.set(inp, value[(src, out)])
+                write_inputs("servo")
                 x0, v0 = value[("servo", "cart.position")], value[("servo", "cart.velocity")]
                 s.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
                 x1, v1 = s.reals(["cart.position", "cart.velocity"])
                 # x(tau) = x0 + v0 tau + c2 tau^2 + c3 tau^3 through (x0, v0) and (x1, v1).
                 c2 = (3.0 * (x1 - x0) / h - 2.0 * v0 - v1) / h
                 c3 = (v0 + v1 - 2.0 * (x1 - x0) / h) / (h * h)
-                b.set("cart.position", x0)
-                b.set("cart.velocity", v0)
-                b.set("cart.acceleration", 2.0 * c2)
+                b.fmu.setReal([b.vr("cart.position"), b.vr("cart.velocity"), acc_vr],
+                              [x0, v0, 2.0 * c2])
                 b.fmu.setRealInputDerivatives([acc_vr], [1], [6.0 * c3])
                 b.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             else:
                 raise ValueError(f"unknown scheme {scheme!r} (jacobi, gauss-seidel)")
-            for src, out, _, _ in CONNECTIONS:
-                value[(src, out)] = comps[src].reals([out])[0]
+            read_outputs()
             row = [t + h]
             for c in ("servo", "beam"):
-                row += comps[c].reals(RECORD[c])
+                row += comps[c].fmu.getReal(rec[c])
             rows.append(row)
             t += h
         for c in comps.values():
