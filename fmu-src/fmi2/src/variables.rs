@@ -216,6 +216,85 @@ impl Variable {
     pub fn var_type(&self) -> VarType {
         self.kind.var_type()
     }
+
+    /// A parameter, `variability = fixed`, `initial = exact`.
+    pub const fn parameter(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        kind: Kind,
+    ) -> Variable {
+        Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            kind,
+            dependencies: &[],
+        }
+    }
+
+    /// A continuous Real input starting at `start` in `unit`.
+    pub const fn real_input(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        start: f64,
+        unit: &'static str,
+    ) -> Variable {
+        Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            initial: None,
+            kind: Kind::real(Some(start), Some(unit)),
+            dependencies: &[],
+        }
+    }
+
+    /// A continuous Real output, `initial = calculated`, that depends algebraically on the inputs
+    /// with the value references `dependencies` (none: `&[]`).
+    pub const fn real_output(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        unit: Option<&'static str>,
+        dependencies: &'static [u32],
+    ) -> Variable {
+        Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            kind: Kind::real(None, unit),
+            dependencies,
+        }
+    }
+
+    /// A Real calculated parameter (`variability = fixed`, `initial = calculated`).
+    pub const fn calculated_parameter(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        unit: &'static str,
+    ) -> Variable {
+        Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::CalculatedParameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Calculated),
+            kind: Kind::real(None, Some(unit)),
+            dependencies: &[],
+        }
+    }
 }
 
 /// A unit of `UnitDefinitions`: name and SI base-unit exponents (`kg m s A K mol cd rad`).

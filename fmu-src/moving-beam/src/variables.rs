@@ -3,10 +3,7 @@
 //! documentation page (DESIGN section 4).
 
 use beam::PlantConfig;
-use fmi2::{
-    Causality, DefaultExperiment, Initial, Kind, ModelDefinition, ModelInfo, Unit, Variability,
-    Variable,
-};
+use fmi2::{DefaultExperiment, Kind, ModelDefinition, ModelInfo, Unit, Variable};
 use planner::plan::MAX_TERMS;
 
 /// Value references. Parameters below 100, outputs `100..`, calculated parameters `200..`.
@@ -77,20 +74,8 @@ const fn output_vr(o: Output) -> u32 {
     vr::OUTPUT_BASE + o as u32
 }
 
-use Causality as C;
-use Variability as V;
-
 const fn param(name: &'static str, vr: u32, description: &'static str, kind: Kind) -> Variable {
-    Variable {
-        name,
-        value_reference: vr,
-        description,
-        causality: C::Parameter,
-        variability: V::Fixed,
-        initial: Some(Initial::Exact),
-        kind,
-        dependencies: &[],
-    }
+    Variable::parameter(name, vr, description, kind)
 }
 
 const fn real(start: f64, unit: &'static str) -> Kind {
@@ -103,16 +88,7 @@ const fn input(
     description: &'static str,
     unit: &'static str,
 ) -> Variable {
-    Variable {
-        name,
-        value_reference: vr,
-        description,
-        causality: C::Input,
-        variability: V::Continuous,
-        initial: None,
-        kind: real(0.0, unit),
-        dependencies: &[],
-    }
+    Variable::real_input(name, vr, description, 0.0, unit)
 }
 
 /// Inputs an output may depend on algebraically (when the cart is driven from the inputs).
@@ -130,55 +106,21 @@ const fn output(
     unit: &'static str,
     dependencies: &'static [u32],
 ) -> Variable {
-    Variable {
-        name,
-        value_reference: output_vr(o),
-        description,
-        causality: C::Output,
-        variability: V::Continuous,
-        initial: Some(Initial::Calculated),
-        kind: Kind::real(None, Some(unit)),
-        dependencies,
-    }
+    Variable::real_output(name, output_vr(o), description, Some(unit), dependencies)
 }
 
 const fn shape(name: &'static str, i: u32, description: &'static str) -> Variable {
-    Variable {
-        name,
-        value_reference: vr::OUTPUT_BASE + Output::Shape0 as u32 + i,
-        description,
-        causality: C::Output,
-        variability: V::Continuous,
-        initial: Some(Initial::Calculated),
-        kind: Kind::real(None, Some("m")),
-        dependencies: POS_ACC,
-    }
+    let vr = vr::OUTPUT_BASE + Output::Shape0 as u32 + i;
+    Variable::real_output(name, vr, description, Some("m"), POS_ACC)
 }
 
 const fn shape_v(name: &'static str, i: u32, description: &'static str) -> Variable {
-    Variable {
-        name,
-        value_reference: vr::OUTPUT_BASE + SHAPE_V0 as u32 + i,
-        description,
-        causality: C::Output,
-        variability: V::Continuous,
-        initial: Some(Initial::Calculated),
-        kind: Kind::real(None, Some("m/s")),
-        dependencies: VEL,
-    }
+    let vr = vr::OUTPUT_BASE + SHAPE_V0 as u32 + i;
+    Variable::real_output(name, vr, description, Some("m/s"), VEL)
 }
 
 const fn omega(name: &'static str, k: u32, description: &'static str) -> Variable {
-    Variable {
-        name,
-        value_reference: vr::OMEGA_BASE + k - 1,
-        description,
-        causality: C::CalculatedParameter,
-        variability: V::Fixed,
-        initial: Some(Initial::Calculated),
-        kind: Kind::real(None, Some("rad/s")),
-        dependencies: &[],
-    }
+    Variable::calculated_parameter(name, vr::OMEGA_BASE + k - 1, description, "rad/s")
 }
 
 /// Default `model.elements`: 0 selects the discretization's own default (fem: one element of
@@ -232,14 +174,8 @@ static VARIABLES: [Variable; 66] = [
     output("base.moment", Output::BaseMoment, "Bending moment EI w_xx at the clamp", "N.m", ACC),
     output("beam.vibrationEnergy", Output::VibrationEnergy, "Energy of the motion relative to the cart", "J", NONE),
     output("probe.w", Output::ProbeW, "Displacement w(probe.x, t)", "m", POS_ACC),
-    Variable {
-        kind: Kind::real(None, None),
-        ..output("beam.normH2", Output::NormH2, "H2(0, L) norm of w(., t): sqrt(int w^2 + w_x^2 + w_xx^2 dx) in SI units (the paper's residual measure)", "m", ALL)
-    },
-    Variable {
-        kind: Kind::real(None, None),
-        ..output("beam.velocityNormL2", Output::VelocityNormL2, "L2(0, L) norm of w_t(., t): sqrt(int w_t^2 dx) in SI units (the paper's residual measure)", "m/s", ALL)
-    },
+    Variable::real_output("beam.normH2", output_vr(Output::NormH2), "H2(0, L) norm of w(., t): sqrt(int w^2 + w_x^2 + w_xx^2 dx) in SI units (the paper's residual measure)", None, ALL),
+    Variable::real_output("beam.velocityNormL2", output_vr(Output::VelocityNormL2), "L2(0, L) norm of w_t(., t): sqrt(int w_t^2 dx) in SI units (the paper's residual measure)", None, ALL),
     shape("shape.w0", 0, "w at x = 0 (tip)"),
     shape("shape.w1", 1, "w at x = L/10"),
     shape("shape.w2", 2, "w at x = 2L/10"),

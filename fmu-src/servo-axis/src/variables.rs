@@ -1,10 +1,7 @@
 //! The variable table of `ServoAxis`: the one source of truth for the C ABI's getters and setters,
 //! the start values, `modelDescription.xml` and the documentation page.
 
-use fmi2::{
-    Causality, DefaultExperiment, Initial, Kind, ModelDefinition, ModelInfo, Unit, Variability,
-    Variable,
-};
+use fmi2::{DefaultExperiment, Kind, ModelDefinition, ModelInfo, Unit, Variable};
 
 /// Value references. Real parameters `0..REAL_PARAMS`, inputs `20..`, outputs `100..`,
 /// calculated parameters `200..`.
@@ -41,9 +38,6 @@ pub const REAL_PARAMS: usize = 13;
 /// tuning rule (any negative value does).
 pub const AUTO: f64 = -1.0;
 
-use Causality as C;
-use Variability as V;
-
 const fn param(
     name: &'static str,
     vr: u32,
@@ -51,16 +45,7 @@ const fn param(
     start: f64,
     unit: &'static str,
 ) -> Variable {
-    Variable {
-        name,
-        value_reference: vr,
-        description,
-        causality: C::Parameter,
-        variability: V::Fixed,
-        initial: Some(Initial::Exact),
-        kind: Kind::real(Some(start), Some(unit)),
-        dependencies: &[],
-    }
+    Variable::parameter(name, vr, description, Kind::real(Some(start), Some(unit)))
 }
 
 const fn input(
@@ -69,16 +54,7 @@ const fn input(
     description: &'static str,
     unit: &'static str,
 ) -> Variable {
-    Variable {
-        name,
-        value_reference: vr,
-        description,
-        causality: C::Input,
-        variability: V::Continuous,
-        initial: None,
-        kind: Kind::real(Some(0.0), Some(unit)),
-        dependencies: &[],
-    }
+    Variable::real_input(name, vr, description, 0.0, unit)
 }
 
 const fn output(
@@ -88,16 +64,7 @@ const fn output(
     unit: &'static str,
     dependencies: &'static [u32],
 ) -> Variable {
-    Variable {
-        name,
-        value_reference: vr,
-        description,
-        causality: C::Output,
-        variability: V::Continuous,
-        initial: Some(Initial::Calculated),
-        kind: Kind::real(None, Some(unit)),
-        dependencies,
-    }
+    Variable::real_output(name, vr, description, Some(unit), dependencies)
 }
 
 const fn gain(
@@ -106,16 +73,7 @@ const fn gain(
     description: &'static str,
     unit: &'static str,
 ) -> Variable {
-    Variable {
-        name,
-        value_reference: vr::GAINS_BASE + k,
-        description,
-        causality: C::CalculatedParameter,
-        variability: V::Fixed,
-        initial: Some(Initial::Calculated),
-        kind: Kind::real(None, Some(unit)),
-        dependencies: &[],
-    }
+    Variable::calculated_parameter(name, vr::GAINS_BASE + k, description, unit)
 }
 
 const REFS: &[u32] = &[vr::REF_POSITION, vr::REF_VELOCITY, vr::REF_ACCELERATION];
