@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 CARGO ?= cargo
 FMU := target/fmu/MovingCantileverBeam.fmu
 
-.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench examples soak perf fuzz-long clean
+.PHONY: demo test sysdeps venv fmu lint cargo-test pytest bench examples coupled whatif soak perf fuzz-long clean
 
 sysdeps:
 	@bash .ci/sysdeps.sh
@@ -39,6 +39,14 @@ demo: sysdeps venv fmu
 
 bench:
 	$(CARGO) bench --workspace
+
+# The beam coupled with the ServoAxis FMU under fmpy's SSP master and examples/coupled.py
+# (docs/COUPLING.md), and the Dask what-if sweep (200 runs on a local cluster).
+coupled: venv fmu
+	$(PY) examples/coupled.py --out out
+
+whatif: venv fmu
+	$(PY) examples/whatif.py --out out
 
 # The long memory runs of docs/RELIABILITY.md (a few minutes).
 soak:
