@@ -213,9 +213,13 @@ def test_bad_parameters_refused_at_initialization(servo_md, servo_dir, params, n
     inst = Instance(servo_md, servo_dir)
     inst.slave.setupExperiment(startTime=0.0)
     inst.slave.enterInitializationMode()
-    inst.set_values(params)
-    with pytest.raises(FMICallException):
-        inst.slave.exitInitializationMode()
+    try:
+        inst.set_values(params)
+    except FMICallException:
+        pass  # refused already by the setter (e.g. a non-finite value): also an error
+    else:
+        with pytest.raises(FMICallException):
+            inst.slave.exitInitializationMode()
     errors = [m for status, _, m in inst.messages if status == 3]
     print(errors)
     assert any(name in m for m in errors), errors
