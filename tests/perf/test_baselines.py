@@ -41,10 +41,11 @@ def test_modal_reference_is_converged_in_modes_and_quadrature(beam, csv):
     assert d_mid < 1e-10 and d_modes < 1e-6 and d_quad < 1e-4
 
 
-def test_rust_fd_plant_is_the_same_model_up_to_its_eigenvalue_round_off(fmu, beam, csv):
-    """The Rust fd plant's Example 1 residual differs from the reference by a few
-    percent; scaling the reference's omega_1..5 to the Rust fd values (the only
-    place the two differ measurably, test_fd_model.py) reproduces it."""
+def test_rust_fd_plant_is_the_same_model(fmu, beam, csv):
+    """The Rust fd plant's Example 1 residual equals the independent exact-in-time reference.
+    (Before the Rust fd eigen-solution factored B by QR it was 4.5 % low, entirely because of
+    its round-off in omega_1: scaling the reference's omega_1..5 to the Rust values reproduced
+    it; that check stays, with the scale now within 1e-11 of 1.)"""
     rust = side_by_side.native("--fd", "300", "--modes", "301", reps=1)
     omega_py = beam.frequencies(5)
     scale = np.ones(40)
@@ -55,7 +56,8 @@ def test_rust_fd_plant_is_the_same_model_up_to_its_eigenvalue_round_off(fmu, bea
           f"Rust fd plant {rust['w_h2']:.6e}; ||w_t||_L2: {ref['wt_l2']:.6e}, {shifted['wt_l2']:.6e}, {rust['wt_l2']:.6e}")
     assert abs(shifted["w_h2"] / rust["w_h2"] - 1) < 1e-5
     assert abs(shifted["wt_l2"] / rust["wt_l2"] - 1) < 1e-4
-    assert abs(ref["w_h2"] / rust["w_h2"] - 1) > 1e-2  # the round-off effect is real, not noise
+    assert abs(ref["w_h2"] / rust["w_h2"] - 1) < 1e-4
+    assert abs(ref["wt_l2"] / rust["wt_l2"] - 1) < 1e-4
 
 
 def test_newmark_matches_the_reference_mid_move(beam):

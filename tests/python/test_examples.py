@@ -7,7 +7,7 @@ Independent figures used here:
   (about 1.1e-9 / 1e-16 and 8.6e-9 / 7e-16), computed in the planner's tests from the
   planner directly by 20-point Gauss-Legendre, not through the FMU.
 * the paper's bounds (Figures 2-7 captions, Fig. 8's 3 mm experiment-vs-simulation error).
-* ||w(.,3)||_H2 and ||w_t(.,3)||_L2 of the fd model (1/600) in Example 1: 2.5e-6 and 6.3e-7,
+* ||w(.,3)||_H2 and ||w_t(.,3)||_L2 of the fd model (1/600) in Example 1: 2.59e-6 and 6.61e-7,
   measured by the beam crate's own test on the plant directly with all 301 modes (docs/beam.md),
   not through the FMU; the FMU's norm outputs are also checked against Simpson's rule on its
   11 shape.v* points and against upper bounds from beam.vibrationEnergy.
@@ -121,9 +121,10 @@ def test_fd_residual_below_the_papers_and_as_the_beam_crate_measures(examples, e
     fd = examples["paper"].run(1, ["--quick", "--fd"])
     assert fd["w_h2"] < 1e-2 * fd["paper"]["w_h2"]
     assert fd["wt_l2"] < 1e-2 * fd["paper"]["wt_l2"]
-    # docs/beam.md, the plant with all 301 fd modes, exact in time: 2.5e-6 and 6.3e-7.
-    assert fd["w_h2"] == pytest.approx(2.5e-6, rel=0.05)
-    assert fd["wt_l2"] == pytest.approx(6.3e-7, rel=0.05)
+    # docs/beam.md, the plant with all 301 fd modes, exact in time: 2.59e-6 and 6.61e-7 (the
+    # independent SciPy fd model of tests/perf, solved exactly in time, gives the same).
+    assert fd["w_h2"] == pytest.approx(2.59e-6, rel=0.05)
+    assert fd["wt_l2"] == pytest.approx(6.61e-7, rel=0.05)
     assert fd["w_h2"] <= fd["w_h2_bound"] and fd["wt_l2"] <= fd["wt_l2_bound"]
     # The planner inverts the exact model, so the fd model's 1e-6 frequency error leaves
     # a residual vibration far above the fem one.
@@ -137,9 +138,9 @@ def test_fd_example2_with_every_mode_is_of_the_papers_order(examples):
     fd = examples["paper"].run(2, ["--quick", "--fd", "--modes", "301"])
     for ours, paper in ((fd["w_h2"], fd["paper"]["w_h2"]), (fd["wt_l2"], fd["paper"]["wt_l2"])):
         assert 0.1 * paper < ours < paper
-    # docs/beam.md (the plant directly, all modes): 6.8e-3 and 1.2e-2.
-    assert fd["w_h2"] == pytest.approx(6.8e-3, rel=0.05)
-    assert fd["wt_l2"] == pytest.approx(1.2e-2, rel=0.05)
+    # docs/beam.md (the plant directly, all modes): 3.61e-3 and 6.56e-3.
+    assert fd["w_h2"] == pytest.approx(3.61e-3, rel=0.05)
+    assert fd["wt_l2"] == pytest.approx(6.56e-3, rel=0.05)
     assert fd["w_h2"] <= fd["w_h2_bound"] and fd["wt_l2"] <= fd["wt_l2_bound"]
 
 

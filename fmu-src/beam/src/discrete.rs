@@ -13,6 +13,11 @@ pub(crate) struct Discrete {
     pub mass: DMatrix<f64>,
     /// `K`: `int EI phi_i'' phi_j''`, N/m.
     pub stiffness: DMatrix<f64>,
+    /// A factor `B` with `K = B^T B` when the discretization has one in closed form (`fd`: the
+    /// weighted second differences). The modal solver then factors `B` by QR instead of `K` by
+    /// Cholesky and takes Rayleigh quotients as `|B phi|^2`, so the round-off of forming `K`
+    /// (relative `eps cond(K)`, `cond ~ h^-4`) never enters the frequencies.
+    pub stiffness_factor: Option<DMatrix<f64>>,
     /// `b = M i`: `int rho phi_j + m phi_j(0)`, the load of a unit rigid translation, kg.
     pub load: DVector<f64>,
     /// Quadrature points in `[0, L]`, m.

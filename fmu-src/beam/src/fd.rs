@@ -61,6 +61,8 @@ impl Fd {
         let nq = intervals + 1;
         let mut mass = DMatrix::zeros(n, n);
         let mut stiff = DMatrix::<f64>::zeros(n, n);
+        // Rows sqrt(c h EI_i) D2_i: the strain energy is |B r|^2 / 2, K = B^T B.
+        let mut factor = DMatrix::<f64>::zeros(nq, n);
         let mut load = DVector::zeros(n);
         let mut quad_x = Vec::with_capacity(nq);
         let mut quad_weight = Vec::with_capacity(nq);
@@ -78,6 +80,7 @@ impl Fd {
             fd.add(&mut d2, j, -2.0 / (h * h));
             fd.add(&mut d2, j + 1, 1.0 / (h * h));
             stiff += (c * h * k) * &d2 * d2.transpose();
+            factor.set_row(i, &((c * h * k).sqrt() * &d2).transpose());
             if let Some(di) = fd.dof(j) {
                 mass[(di, di)] += c * h * r;
                 load[di] += c * h * r;
@@ -101,6 +104,7 @@ impl Fd {
         let d = Discrete {
             mass,
             stiffness: stiff,
+            stiffness_factor: Some(factor),
             load,
             quad_x,
             quad_weight,

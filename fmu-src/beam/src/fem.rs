@@ -174,6 +174,7 @@ impl Fem {
         let d = Discrete {
             mass,
             stiffness: stiff,
+            stiffness_factor: None,
             load,
             quad_x,
             quad_weight,

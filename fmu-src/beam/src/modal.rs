@@ -7,6 +7,11 @@
 //! discretization, and a singular `M` (massless DOFs) only yields zero
 //! eigenvalues, i.e. infinite frequencies, which are dropped. Each `omega^2`
 //! is then refined by its Rayleigh quotient `phi^T K phi / phi^T M phi`.
+//!
+//! When the discretization gives `K = B^T B` with `B` in closed form (`fd`), the triangular
+//! factor comes from a QR decomposition of `B` (`B = Q R`, `K = R^T R`) and the Rayleigh quotient
+//! is `|B phi|^2 / phi^T M phi`: forming `K` costs a relative `eps cond(K)` (7.7e-8 on mode 1 of
+//! the paper's fd grid), factoring `B` only `eps cond(B) = eps sqrt(cond(K))`.
 
 use crate::error::BeamError;
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn, SymmetricEigen};
@@ -31,11 +36,23 @@ const ZERO_MASS: f64 = 1e-13;
 pub(crate) fn solve(
     mass: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
+    factor: Option<&DMatrix<f64>>,
     count: usize,
 ) -> Result<Modes, BeamError> {
     let n = mass.nrows();
     let chol = Cholesky::new(stiffness.clone()).ok_or(BeamError::StiffnessNotDefinite)?;
-    let l = chol.l();
+    // A lower-triangular L with K = L L^T: from the QR of B when given (L = R^T, up to the
+    // signs of R's rows, which do not change C's eigenvalues), else the Cholesky factor.
+    let l = match factor {
+        Some(b) if b.nrows() >= n && b.ncols() == n => {
+            let r = b.clone().qr().r();
+            if (0..n).any(|i| r[(i, i)] == 0.0) {
+                return Err(BeamError::StiffnessNotDefinite);
+            }
+            r.transpose()
+        }
+        _ => chol.l(),
+    };
     // Y = L^-1 M, C = L^-1 Y^T = L^-1 M L^-T.
     let y = l
         .solve_lower_triangular(mass)
@@ -71,7 +88,10 @@ pub(crate) fn solve(
         let mphi = mass * &phi;
         let mm = phi.dot(&mphi);
         phi /= mm.sqrt();
-        let kk = phi.dot(&(stiffness * &phi));
+        let kk = match factor {
+            Some(b) => (b * &phi).norm_squared(),
+            None => phi.dot(&(stiffness * &phi)),
+        };
         shapes.set_column(k, &phi);
         omega.push(kk.sqrt());
     }

@@ -123,7 +123,12 @@ impl Plant {
                 available: ndof,
             });
         }
-        let modes = modal::solve(&disc.mass, &disc.stiffness, config.modes)?;
+        let modes = modal::solve(
+            &disc.mass,
+            &disc.stiffness,
+            disc.stiffness_factor.as_ref(),
+            config.modes,
+        )?;
         let shapes = modes.shapes;
         let omega = modes.omega;
         let gamma: Vec<f64> = shapes.column_iter().map(|c| c.dot(&disc.load)).collect();
