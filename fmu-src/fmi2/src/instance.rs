@@ -376,7 +376,33 @@ impl<M: Model> Instance<M> {
     /// `fmi2ExitInitializationMode`: the model validates and precomputes.
     pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
         self.model.exit_initialization(self.clock.start_time)?;
+        self.check_finite(self.clock.start_time, 0.0)?;
         self.advance(Function::ExitInitializationMode);
+        Ok(())
+    }
+
+    /// No NaN or infinity leaves the FMU: after initialization and after every step, each Real
+    /// output and calculated parameter is read back; a non-finite one fails the call (a model
+    /// error, so the instance goes to the error state) with the variable named. No allocation
+    /// unless it fails.
+    fn check_finite(&self, time: f64, step: f64) -> Result<(), CallError> {
+        let computed = M::DEFINITION.variables.iter().filter(|v| {
+            v.var_type() == VarType::Real
+                && matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter
+                )
+        });
+        for v in computed {
+            let x = self.model.get_real(v.value_reference)?;
+            if !x.is_finite() {
+                return Err(CallError::Model(ModelError::Step {
+                    time,
+                    step,
+                    reason: format!("{} would be {x}", v.name),
+                }));
+            }
+        }
         Ok(())
     }
 
@@ -398,8 +424,16 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetReal`.
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), CallError> {
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            lookup::<M>(*vr, VarType::Real)?;
+            let v = lookup::<M>(*vr, VarType::Real)?;
             *o = self.model.get_real(*vr)?;
+            // Outputs can depend on inputs set since the last step: never hand out NaN or inf.
+            if !o.is_finite() {
+                return Err(CallError::Model(ModelError::Value {
+                    name: v.name,
+                    vr: *vr,
+                    reason: format!("the model computes {o}, which is not a valid value"),
+                }));
+            }
         }
         Ok(())
     }
@@ -593,6 +627,7 @@ impl<M: Model> Instance<M> {
             }
         }
         self.model.do_step(t, h)?;
+        self.check_finite(t, h)?;
         self.clock.time = end;
         Ok(())
     }

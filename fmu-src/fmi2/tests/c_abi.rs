@@ -548,6 +548,42 @@ fn panic_is_caught_logged_and_puts_the_instance_in_error_state() {
 }
 
 #[test]
+fn non_finite_outputs_never_leave_the_fmu() {
+    // rate = -k (x - u) overflows for x0 = 1e308, k = 10: exit of initialization fails, naming
+    // the output, and the instance is in the error state.
+    let fmu = Fmu::load();
+    let log = new_log();
+    let c = fmu.instantiate(&log);
+    assert_eq!(fmu.setup(c, None), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.set_real(c, vr::K, 10.0), OK);
+    assert_eq!(fmu.set_real(c, vr::X0, 1e308), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), ERROR);
+    assert!(
+        last_error(&log).contains("rate would be -inf"),
+        "{}",
+        last_error(&log)
+    );
+    assert_eq!(fmu.step(c, 0.0, 0.1), ERROR);
+    fmu.free(c);
+    // A finite start whose step overflows: x0 = 1e307, k = 10, u = 0 stays finite (decays), so
+    // drive it up through the input instead: u = -1e308 makes rate = -k (x - u) overflow.
+    let c = fmu.initialized(&log, 10.0, 1e307);
+    assert_eq!(fmu.set_real(c, vr::U, -1.7e308), OK);
+    // The output depends on the input at once: the getter refuses to return -inf ...
+    assert_eq!(fmu.get_real(c, vr::RATE).0, ERROR);
+    assert!(last_error(&log).contains("-inf"), "{}", last_error(&log));
+    // ... and the step that would produce it fails.
+    assert_eq!(fmu.step(c, 0.0, 0.1), ERROR);
+    assert!(
+        last_error(&log).contains("would be"),
+        "{}",
+        last_error(&log)
+    );
+    fmu.free(c);
+}
+
+#[test]
 fn debug_logging_categories() {
     let fmu = Fmu::load();
     let log = new_log();

@@ -123,7 +123,7 @@ impl Model for MovingBeam {
     fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.sim = Some(Sim::build(&self.params, start_time)?);
         self.refresh_outputs();
-        self.check_outputs(start_time, 0.0)
+        Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
@@ -137,7 +137,7 @@ impl Model for MovingBeam {
             self.inputs = self.inputs.advanced(h);
         }
         self.refresh_outputs();
-        self.check_outputs(t, h)
+        Ok(())
     }
 
     fn set_real_input_derivative(
@@ -268,25 +268,6 @@ impl Model for MovingBeam {
             return Err(ModelError::State(format!("{} trailing bytes", rest.len())));
         }
         Ok(model)
-    }
-}
-
-impl MovingBeam {
-    /// No NaN or infinity ever leaves the FMU: a non-finite output fails the step.
-    fn check_outputs(&self, t: f64, h: f64) -> Result<(), ModelError> {
-        match self.outputs.iter().position(|x| !x.is_finite()) {
-            None => Ok(()),
-            Some(i) => {
-                let name = DEFINITION
-                    .variable(vr::OUTPUT_BASE + i as u32)
-                    .map_or("?", |v| v.name);
-                Err(ModelError::Step {
-                    time: t,
-                    step: h,
-                    reason: format!("output {name} is not finite ({})", self.outputs[i]),
-                })
-            }
-        }
     }
 }
 
