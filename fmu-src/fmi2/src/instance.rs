@@ -260,6 +260,24 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
 }
 
+/// The first Real output or calculated parameter of `model` that is not finite, if any.
+fn first_non_finite<M: Model>(model: &M) -> Result<Option<(&'static str, f64)>, ModelError> {
+    let computed = M::DEFINITION.variables.iter().filter(|v| {
+        v.var_type() == VarType::Real
+            && matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+    });
+    for v in computed {
+        let x = model.get_real(v.value_reference)?;
+        if !x.is_finite() {
+            return Ok(Some((v.name, x)));
+        }
+    }
+    Ok(None)
+}
+
 fn lookup<M: Model>(vr: u32, ty: VarType) -> Result<&'static Variable, CallError> {
     let v = M::DEFINITION
         .variable(vr)
@@ -381,29 +399,19 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// No NaN or infinity leaves the FMU: after initialization and after every step, each Real
-    /// output and calculated parameter is read back; a non-finite one fails the call (a model
-    /// error, so the instance goes to the error state) with the variable named. No allocation
-    /// unless it fails.
+    /// No NaN or infinity leaves the FMU: after initialization and after every step each Real
+    /// output and calculated parameter is read back ([`first_non_finite`]); a non-finite one
+    /// fails the call (a model error, so the instance goes to the error state) with the
+    /// variable named. No allocation unless it fails.
     fn check_finite(&self, time: f64, step: f64) -> Result<(), CallError> {
-        let computed = M::DEFINITION.variables.iter().filter(|v| {
-            v.var_type() == VarType::Real
-                && matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter
-                )
-        });
-        for v in computed {
-            let x = self.model.get_real(v.value_reference)?;
-            if !x.is_finite() {
-                return Err(CallError::Model(ModelError::Step {
-                    time,
-                    step,
-                    reason: format!("{} would be {x}", v.name),
-                }));
-            }
+        match first_non_finite(&self.model)? {
+            None => Ok(()),
+            Some((name, x)) => Err(CallError::Model(ModelError::Step {
+                time,
+                step,
+                reason: format!("{name} would be {x}"),
+            })),
         }
-        Ok(())
     }
 
     /// `fmi2Terminate`.
@@ -671,6 +679,12 @@ impl<M: Model> Instance<M> {
         let body = envelope::open(&self.guid, bytes)?;
         let clock = Clock::decode(body)?;
         let model = M::deserialize(&body[Clock::ENCODED_LEN..])?;
+        // A state that decodes but would give non-finite outputs is refused like a corrupt one.
+        if let Some((name, x)) = first_non_finite(&model)? {
+            return Err(CallError::Model(ModelError::State(format!(
+                "the state gives {name} = {x}"
+            ))));
+        }
         Ok(Snapshot {
             model,
             clock,

@@ -257,9 +257,6 @@ impl Model for MovingBeam {
                 sim.restore(state)?;
                 model.sim = Some(sim);
                 model.refresh_outputs();
-                if let Some(x) = model.outputs.iter().find(|x| !x.is_finite()) {
-                    return Err(ModelError::State(format!("the state gives the output {x}")));
-                }
                 return Ok(model);
             }
             b => return Err(ModelError::State(format!("bad phase byte {b}"))),
