@@ -53,6 +53,56 @@ fn not_a_parameter(vr: u32) -> ModelError {
     ))
 }
 
+/// The value reference -> field tables, written once per type: `$get(&self, vr)` and
+/// `$get_mut(&mut self, vr)` give the field of a parameter of that type.
+macro_rules! slots {
+    ($get:ident, $get_mut:ident, $t:ty, { $($vr:path => $field:ident),* $(,)? }) => {
+        fn $get(&self, r: u32) -> Option<&$t> {
+            Some(match r {
+                $($vr => &self.$field,)*
+                _ => return None,
+            })
+        }
+
+        fn $get_mut(&mut self, r: u32) -> Option<&mut $t> {
+            Some(match r {
+                $($vr => &mut self.$field,)*
+                _ => return None,
+            })
+        }
+    };
+}
+
+impl Params {
+    slots!(real_slot, real_slot_mut, f64, {
+        vr::L => length,
+        vr::TIP_MASS => tip_mass,
+        vr::TIP_INERTIA => tip_inertia,
+        vr::DAMPING => damping,
+        vr::T0 => t0,
+        vr::T => duration,
+        vr::S => s,
+        vr::PROBE_X => probe_x,
+    });
+    slots!(integer_slot, integer_slot_mut, i32, {
+        vr::ELEMENTS => elements,
+        vr::DEGREE => degree,
+        vr::MODES => modes,
+        vr::N => n_terms,
+    });
+    slots!(boolean_slot, boolean_slot_mut, bool, {
+        vr::STATIC_CORRECTION => static_correction,
+        vr::DRIVES_CART => drives_cart,
+    });
+    slots!(string_slot, string_slot_mut, String, {
+        vr::RHO => rho,
+        vr::EI => ei,
+        vr::DISCRETIZATION => discretization,
+        vr::Y0 => y0,
+        vr::YT => yt,
+    });
+}
+
 impl Params {
     /// The start values of the table.
     pub fn from_table() -> Params {
@@ -75,96 +125,38 @@ impl Params {
     }
 
     pub fn real(&self, r: u32) -> Option<f64> {
-        Some(match r {
-            vr::L => self.length,
-            vr::TIP_MASS => self.tip_mass,
-            vr::TIP_INERTIA => self.tip_inertia,
-            vr::DAMPING => self.damping,
-            vr::T0 => self.t0,
-            vr::T => self.duration,
-            vr::S => self.s,
-            vr::PROBE_X => self.probe_x,
-            _ => return None,
-        })
+        self.real_slot(r).copied()
     }
 
     pub fn set_real(&mut self, r: u32, x: f64) -> Result<(), ModelError> {
-        let slot = match r {
-            vr::L => &mut self.length,
-            vr::TIP_MASS => &mut self.tip_mass,
-            vr::TIP_INERTIA => &mut self.tip_inertia,
-            vr::DAMPING => &mut self.damping,
-            vr::T0 => &mut self.t0,
-            vr::T => &mut self.duration,
-            vr::S => &mut self.s,
-            vr::PROBE_X => &mut self.probe_x,
-            _ => return Err(not_a_parameter(r)),
-        };
-        *slot = x;
+        *self.real_slot_mut(r).ok_or_else(|| not_a_parameter(r))? = x;
         Ok(())
     }
 
     pub fn integer(&self, r: u32) -> Option<i32> {
-        Some(match r {
-            vr::ELEMENTS => self.elements,
-            vr::DEGREE => self.degree,
-            vr::MODES => self.modes,
-            vr::N => self.n_terms,
-            _ => return None,
-        })
+        self.integer_slot(r).copied()
     }
 
     pub fn set_integer(&mut self, r: u32, x: i32) -> Result<(), ModelError> {
-        let slot = match r {
-            vr::ELEMENTS => &mut self.elements,
-            vr::DEGREE => &mut self.degree,
-            vr::MODES => &mut self.modes,
-            vr::N => &mut self.n_terms,
-            _ => return Err(not_a_parameter(r)),
-        };
-        *slot = x;
+        *self.integer_slot_mut(r).ok_or_else(|| not_a_parameter(r))? = x;
         Ok(())
     }
 
     pub fn boolean(&self, r: u32) -> Option<bool> {
-        Some(match r {
-            vr::STATIC_CORRECTION => self.static_correction,
-            vr::DRIVES_CART => self.drives_cart,
-            _ => return None,
-        })
+        self.boolean_slot(r).copied()
     }
 
     pub fn set_boolean(&mut self, r: u32, x: bool) -> Result<(), ModelError> {
-        let slot = match r {
-            vr::STATIC_CORRECTION => &mut self.static_correction,
-            vr::DRIVES_CART => &mut self.drives_cart,
-            _ => return Err(not_a_parameter(r)),
-        };
-        *slot = x;
+        *self.boolean_slot_mut(r).ok_or_else(|| not_a_parameter(r))? = x;
         Ok(())
     }
 
     pub fn string(&self, r: u32) -> Option<&str> {
-        Some(match r {
-            vr::RHO => &self.rho,
-            vr::EI => &self.ei,
-            vr::DISCRETIZATION => &self.discretization,
-            vr::Y0 => &self.y0,
-            vr::YT => &self.yt,
-            _ => return None,
-        })
+        self.string_slot(r).map(String::as_str)
     }
 
     pub fn set_string(&mut self, r: u32, x: &str) -> Result<(), ModelError> {
-        let slot = match r {
-            vr::RHO => &mut self.rho,
-            vr::EI => &mut self.ei,
-            vr::DISCRETIZATION => &mut self.discretization,
-            vr::Y0 => &mut self.y0,
-            vr::YT => &mut self.yt,
-            _ => return Err(not_a_parameter(r)),
-        };
-        x.clone_into(slot);
+        x.clone_into(self.string_slot_mut(r).ok_or_else(|| not_a_parameter(r))?);
         Ok(())
     }
 
