@@ -24,6 +24,16 @@
 //! The xi-derivatives of the basis on the grid do not depend on `T` or the beam, so they are
 //! computed once (per `N`) and only scaled by `T^(-m)` per duration.
 //!
+//! A move from a running flat output `y0` to rest at `y_T` ([`Base::Blend`], the planner's
+//! product form `y = y0 psi + y_T (1 - psi)`, `psi = 1 - Phi`) is still linear in the
+//! weights: the move's flat output is `Phi(xi) g(t)` with `g = y_T - y0`, whose derivatives
+//! come from Leibniz' rule on the same grid ([`Grid::product_contributions`]). Two rewritings
+//! keep that program as well conditioned as a move's from rest: on the feasible set `sum_j a_j
+//! Phi_j(1) = 1`, a part `theta` (the plain transition at the point) of the base's rates is
+//! written through the normalization, so that every row vanishes toward both ends; and the
+//! rates the weights cannot move (within [`NEGLIGIBLE_REACH`] of the limit, near the start)
+//! are a floor under `s` outside the program.
+//!
 //! A rest-to-rest move without travel limits is symmetric in time: the program then has only
 //! the even Legendre weights and the grid points `xi <= 1/2` (the same optimal `s`, see
 //! [`TimeOptimizer::minimal_move`]), a quarter of the rows' work.
@@ -45,7 +55,7 @@ use crate::limits::{DriveLimits, Limit, LimitError, MoveEnd, Peak, Peaks};
 use crate::lp::{Constraint, Lp, LpError};
 use crate::plan::MAX_TERMS;
 use crate::profile::BeamProfile;
-use crate::shape::{BasisConfig, Move, TransitionBasis, MAX_FUNCTIONS};
+use crate::shape::{cart_from_flat, BasisConfig, Move, TransitionBasis, MAX_FUNCTIONS};
 use std::sync::Arc;
 
 /// Limits are met to this relative tolerance between the grid points.
@@ -72,6 +82,10 @@ pub const RECENT_VERTICES: usize = 4;
 
 /// Bound on every weight `|a_j|` in the linear program (the box of the dual simplex start).
 pub const WEIGHT_BOUND: f64 = 1e4;
+
+/// A rate whose rows the weights (within the box) can move by at most this fraction
+/// of its limit is a bound on `s` instead (a program with a running base motion).
+pub const NEGLIGIBLE_REACH: f64 = 1e-3;
 
 /// Settings of the minimal-time search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,6 +123,19 @@ pub enum Base<'a> {
     Rest(f64),
     /// A running plan: fills `[f, f', f'', f''', f'''', f^(5)]` of its cart motion at `t`.
     Motion(&'a dyn Fn(f64, &mut [f64; 6])),
+    /// A running flat output `y0` that the move blends into rest at `target` (m): the flat
+    /// output is `y = y0 + Phi(xi) (target - y0)`, i.e. `y0 psi + target (1 - psi)` with
+    /// `psi = 1 - Phi`, the planner's product form (paper eq. 4.8 with a constant `yT`).
+    /// `flat(t, order)` is the jet in `t` of `y0` (Taylor coefficients to `order`); the cart
+    /// motion of `y0` comes from the request's series. The move's flat output `Phi (target -
+    /// y0)` is no longer `A Phi` with a constant `A`: the request's `amplitude` is `target -
+    /// y0(t1)` (what the plain-data [`Move`] records).
+    Blend {
+        /// The jet of the running flat output at `t`.
+        flat: &'a dyn Fn(f64, usize) -> Jet,
+        /// The flat output (= cart position) at rest after the move, m.
+        target: f64,
+    },
 }
 
 impl std::fmt::Debug for Base<'_> {
@@ -116,19 +143,41 @@ impl std::fmt::Debug for Base<'_> {
         match self {
             Base::Rest(p) => write!(f, "Rest({p})"),
             Base::Motion(_) => f.write_str("Motion(..)"),
+            Base::Blend { target, .. } => write!(f, "Blend {{ target: {target}, .. }}"),
         }
     }
 }
 
 impl Base<'_> {
-    fn eval(&self, t: f64, out: &mut [f64; 6]) {
+    /// `f .. f^(5)` of the base's cart motion at `t` (`coefficients`: the series, for a blend).
+    fn eval(&self, t: f64, coefficients: &[f64], out: &mut [f64; 6]) {
         match self {
             Base::Rest(p) => {
                 *out = [0.0; 6];
                 out[0] = *p;
             }
             Base::Motion(f) => f(t, out),
+            Base::Blend { flat, .. } => {
+                let order = (2 * coefficients.len() + 4).min(MAX_ORDER);
+                cart_from_flat(&flat(t, order), coefficients, out);
+            }
         }
+    }
+
+    /// For a blend, the derivatives `g, g', ..` of the move's amplitude `g = target - y0` at
+    /// `t` into `out`; false (and `out` untouched) for the other bases, whose amplitude is
+    /// the request's constant.
+    fn amplitude_derivatives(&self, t: f64, out: &mut [f64]) -> bool {
+        let Base::Blend { flat, target } = self else {
+            return false;
+        };
+        let y = flat(t, out.len().saturating_sub(1).min(MAX_ORDER));
+        y.derivatives_into(out);
+        for v in out.iter_mut() {
+            *v = -*v;
+        }
+        out[0] += target;
+        true
     }
 }
 
@@ -175,6 +224,8 @@ struct Grid {
     xi: Vec<f64>,
     /// `e[(i * functions + j) * orders + slot(m)]`.
     e: Vec<f64>,
+    /// `C(n, m)` at `n * orders + m` (Leibniz' rule for a trajectory amplitude).
+    binomial: Vec<f64>,
 }
 
 impl Grid {
@@ -186,6 +237,7 @@ impl Grid {
             functions: basis.len(),
             xi: Vec::with_capacity(points + 16),
             e: Vec::with_capacity((points + 16) * basis.len() * orders),
+            binomial: binomials(orders),
         };
         let mut first = vec![false; points];
         if coarse > 0 && coarse < points {
@@ -242,18 +294,24 @@ impl Grid {
 
     /// Cart-motion derivatives `k` in `ks` (within `0..=5`) of the basis functions `vars` at
     /// point `i` for duration `T`: `out[k * vars.len() + v] = A sum_l c_l Phi_j^(2l+k) /
-    /// T^(2l+k)`, `j = vars[v]`.
+    /// T^(2l+k)`, `j = vars[v]`; with an amplitude trajectory `g` (its derivatives `g, g', ..`
+    /// at the point's time, at least [`Grid::orders`] of them) the derivatives of `Phi_j g`
+    /// instead ([`Grid::product_contributions`]).
     #[allow(clippy::too_many_arguments)]
     fn contributions(
         &self,
         i: usize,
         big_t: f64,
         amplitude: f64,
+        g: Option<&[f64]>,
         c: &[f64],
         vars: &[usize],
         ks: std::ops::Range<usize>,
         out: &mut [f64],
     ) {
+        if let Some(g) = g {
+            return self.product_contributions(i, big_t, g, c, vars, ks, out);
+        }
         let nj = self.functions;
         let nv = vars.len();
         let inv = 1.0 / big_t;
@@ -281,6 +339,81 @@ impl Grid {
             }
         }
     }
+
+    /// [`Grid::contributions`] of `Phi_j(xi) g(t)` by Leibniz' rule: `sum_l c_l (Phi_j
+    /// g)^(2l+k) = sum_m Phi_j^(m) T^-m W_km` with `W_km = sum_l c_l C(2l+k, m) g^(2l+k-m)`,
+    /// one weight vector per `k` (in the grid's slot order), then one dot per function over
+    /// all its orders.
+    #[allow(clippy::too_many_arguments)]
+    fn product_contributions(
+        &self,
+        i: usize,
+        big_t: f64,
+        g: &[f64],
+        c: &[f64],
+        vars: &[usize],
+        ks: std::ops::Range<usize>,
+        out: &mut [f64],
+    ) {
+        let nj = self.functions;
+        let nv = vars.len();
+        let orders = self.orders;
+        let binomial = &self.binomial;
+        let inv = 1.0 / big_t;
+        let mut pw = [0.0; MAX_ORDER + 1];
+        pw[0] = 1.0;
+        for m in 1..orders {
+            pw[m] = pw[m - 1] * inv;
+        }
+        let mut w = [0.0; MAX_ORDER + 1];
+        for k in ks {
+            w[..orders].fill(0.0);
+            for (l, cl) in c.iter().enumerate() {
+                let n = 2 * l + k;
+                if n >= orders {
+                    break;
+                }
+                for m in 0..=n {
+                    w[self.slot(m)] += cl * binomial[n * orders + m] * g[n - m] * pw[m];
+                }
+            }
+            for (v, &j) in vars.iter().enumerate() {
+                let base = (i * nj + j) * orders;
+                out[k * nv + v] = dot(&self.e[base..base + orders], &w[..orders]);
+            }
+        }
+    }
+
+    /// `(Phi g)^(m)` at point `i` for weights `a` (all functions): the series check's value
+    /// for a trajectory amplitude.
+    fn product_derivative(&self, i: usize, a: &[f64], big_t: f64, g: &[f64], m: usize) -> f64 {
+        let binomial = &self.binomial;
+        let nj = self.functions;
+        let mut sum = 0.0;
+        let mut pw = 1.0;
+        for p in 0..=m.min(self.orders - 1) {
+            let slot = self.slot(p);
+            let phi: f64 = (0..nj)
+                .map(|j| a[j] * self.e[(i * nj + j) * self.orders + slot])
+                .sum();
+            sum += binomial[m * self.orders + p] * phi * pw * g[m - p];
+            pw /= big_t;
+        }
+        sum
+    }
+}
+
+/// Pascal's triangle `C(n, m)` at `n * orders + m` for `n, m < orders` (sums of exact
+/// integers, correctly rounded where they pass `2^53`).
+fn binomials(orders: usize) -> Vec<f64> {
+    let mut b = vec![0.0; orders * orders];
+    for n in 0..orders {
+        b[n * orders] = 1.0;
+        for m in 1..=n {
+            b[n * orders + m] = b[(n - 1) * orders + m - 1] + b[(n - 1) * orders + m];
+        }
+    }
+    b
 }
 
 /// `sum_i a_i b_i` over the shorter of the two, in four interleaved partial sums (which the
@@ -396,11 +529,21 @@ impl TimeOptimizer {
         validate_request(req)?;
         let n_terms = req.coefficients.len() - 1;
         let mut base0 = [0.0; 6];
-        req.base.eval(req.start, &mut base0);
+        req.base.eval(req.start, req.coefficients, &mut base0);
+        if !base0.iter().all(|v| v.is_finite()) {
+            return Err(LimitError::BadRequest {
+                what: "base motion at the start",
+                value: base0[0],
+                positive: false,
+            });
+        }
         req.limits.check_position(MoveEnd::Start, base0[0])?;
-        if let Base::Rest(p) = req.base {
-            req.limits
-                .check_position(MoveEnd::Target, p + req.amplitude)?;
+        match req.base {
+            Base::Rest(p) => req
+                .limits
+                .check_position(MoveEnd::Target, p + req.amplitude)?,
+            Base::Blend { target, .. } => req.limits.check_position(MoveEnd::Target, target)?,
+            Base::Motion(_) => {}
         }
         let tol = self.settings.tolerance;
         let basis = Arc::clone(&self.basis);
@@ -529,7 +672,7 @@ fn lower_bound(req: &MoveRequest) -> f64 {
     if l.jerk > 0.0 {
         lo = lo.max((32.0 * d / l.jerk).cbrt());
     }
-    if matches!(req.base, Base::Motion(_)) {
+    if !matches!(req.base, Base::Rest(_)) {
         // Not a bound with a running motion: only the start of the bracketing.
         lo *= 0.25;
     }
@@ -709,19 +852,49 @@ impl Search<'_, '_> {
         self.req.start + xi * big_t
     }
 
-    /// Assembles and solves the program for duration `T`.
+    /// Assembles and solves the program for duration `T` (a program with a non-finite entry,
+    /// from a running trajectory that is not finite at some point of this duration, is an
+    /// infeasible trial).
     fn solve(&mut self, big_t: f64, warm: Option<&[Constraint]>) -> Result<Trial, LimitError> {
-        let lp = self.assemble(big_t);
-        self.solve_program(&lp, big_t, warm)
+        let (lp, floor) = self.assemble(big_t);
+        if !(lp.rows.iter().all(|v| v.is_finite())
+            && lp.row_hi.iter().all(|v| !v.is_nan())
+            && lp.row_lo.iter().all(|v| !v.is_nan())
+            && floor.is_finite())
+        {
+            return Ok(self.failed(big_t));
+        }
+        self.solve_program(&lp, big_t, warm).map(|mut trial| {
+            trial.s = trial.s.max(floor);
+            trial
+        })
+    }
+
+    /// The derivatives of a blend's amplitude at grid point `i` for duration `T` into `g`
+    /// (the grid's orders of them); `None` for a constant amplitude.
+    fn amplitude_at<'g>(&self, xi: f64, big_t: f64, g: &'g mut [f64]) -> Option<&'g [f64]> {
+        let g = &mut g[..self.grid.orders];
+        if self.req.base.amplitude_derivatives(self.time(xi, big_t), g) {
+            Some(g)
+        } else {
+            None
+        }
     }
 
     /// The program for duration `T`: minimize `s` over the weights and `s`, every limited
     /// rate at every grid point (or the coarse ones) within `s` times its limit, the travel
-    /// within its bounds, the weights normalized.
-    fn assemble(&self, big_t: f64) -> Lp {
+    /// within its bounds, the weights normalized; and the floor under `s` of the rates the
+    /// weights cannot move (0 for a move from rest).
+    fn assemble(&self, big_t: f64) -> (Lp, f64) {
         let nv = self.vars.len();
         let n = nv + 1;
         let l = self.req.limits;
+        // With a running base motion the presolve below (a move from rest keeps its program);
+        // with a blend also the rewriting of the base's rates.
+        let running = !matches!(self.req.base, Base::Rest(_));
+        let blend = matches!(self.req.base, Base::Blend { .. });
+        let plain = self.basis.plain_weights();
+        let norm = self.basis.normalization();
         let mut lp = Lp {
             n,
             cost: {
@@ -757,6 +930,8 @@ impl Search<'_, '_> {
         lp.row_hi.reserve(points * per_point);
         let mut cont = vec![0.0; 6 * nv];
         let mut off = [0.0; 6];
+        let mut g = [0.0; MAX_ORDER + 1];
+        let mut floor = 0.0f64;
         for i in 0..self.coarse.unwrap_or(self.grid.len()) {
             let xi = self.grid.xi[i];
             if self.symmetric && xi > 0.5 {
@@ -766,16 +941,53 @@ impl Search<'_, '_> {
                 i,
                 big_t,
                 self.req.amplitude,
+                self.amplitude_at(xi, big_t, &mut g),
                 self.req.coefficients,
                 &self.vars,
                 if travel { 0..4 } else { 1..4 },
                 &mut cont,
             );
-            self.req.base.eval(self.time(xi, big_t), &mut off);
+            self.req
+                .base
+                .eval(self.time(xi, big_t), self.req.coefficients, &mut off);
+            if blend {
+                // On the program's feasible set `sum_j a_j Phi_j(1) = 1`, so a part `theta` of
+                // the base's rate may be written `theta off sum_j a_j Phi_j(1)`: with `theta`
+                // the plain transition at `xi` (0 near the start, 1 near the end) every row
+                // tends to zero at both ends like a move's from rest, instead of becoming
+                // parallel to the normalization near the end (where `Phi_j g -> Phi_j(1) g`
+                // cancels the base).
+                let theta = self.basis.value(&plain, xi);
+                for k in 0..4 {
+                    for (v, &j) in self.vars.iter().enumerate() {
+                        cont[k * nv + v] += theta * off[k] * norm[j];
+                    }
+                    off[k] *= 1.0 - theta;
+                }
+            }
             for k in 1..=3 {
                 let lk = l.rate(k);
                 if lk <= 0.0 {
                     continue;
+                }
+                if running {
+                    // Where the weights (within the box) can move this rate by less than
+                    // `NEGLIGIBLE_REACH` of its limit (near the start the basis is flat to all
+                    // orders), the rows only bound `s` from below by the running motion's own
+                    // rate: a floor under `s`, raised by that reach so it stays conservative,
+                    // kept out of the program (the trial's `s` is the larger of the two; as
+                    // rows of tiny coefficients, or as a bound on `s`, they make vertices at
+                    // which the dual simplex stalls).
+                    let reach = cont[k * nv..(k + 1) * nv]
+                        .iter()
+                        .fold(0.0f64, |m, v| m.max(v.abs()))
+                        * WEIGHT_BOUND
+                        * nv as f64
+                        / lk;
+                    if reach <= NEGLIGIBLE_REACH {
+                        floor = floor.max(off[k].abs() / lk + reach);
+                        continue;
+                    }
                 }
                 for sign in [1.0, -1.0] {
                     lp.rows
@@ -792,7 +1004,7 @@ impl Search<'_, '_> {
                 lp.row_hi.push(l.position_max - off[0]);
             }
         }
-        lp
+        (lp, floor)
     }
 
     /// Solves `lp` (duration `big_t`): the warm starts first, a cold start if they stall; a
@@ -873,9 +1085,17 @@ impl Search<'_, '_> {
         };
         let t = self.time(xi, trial.big_t);
         let mut f = [0.0; 6];
+        if let Base::Blend { flat, target } = self.req.base {
+            // The whole flat output `y0 + Phi (target - y0)` in exact jets.
+            let order = (2 * self.req.coefficients.len() + 4).min(MAX_ORDER);
+            let y0 = flat(t, order);
+            let y = y0 + mv.transition_jet(self.basis, t, order) * (-y0 + target);
+            cart_from_flat(&y, self.req.coefficients, &mut f);
+            return f;
+        }
         mv.cart_derivatives(self.basis, self.req.coefficients, t, &mut f);
         let mut b = [0.0; 6];
-        self.req.base.eval(t, &mut b);
+        self.req.base.eval(t, self.req.coefficients, &mut b);
         for k in 0..6 {
             f[k] += b[k];
         }
@@ -888,14 +1108,17 @@ impl Search<'_, '_> {
         let nv = self.vars.len();
         let weights: Vec<f64> = self.vars.iter().map(|&j| trial.weights[j]).collect();
         let mut cont = vec![0.0; 6 * nv];
+        let mut g = [0.0; MAX_ORDER + 1];
         let mut out = Vec::with_capacity(self.grid.len() + 2);
         out.push((0.0, self.motion(trial, 0.0)));
         out.push((1.0, self.motion(trial, 1.0)));
         for i in 0..self.grid.len() {
+            let xi = self.grid.xi[i];
             self.grid.contributions(
                 i,
                 trial.big_t,
                 self.req.amplitude,
+                self.amplitude_at(xi, trial.big_t, &mut g),
                 self.req.coefficients,
                 &self.vars,
                 0..6,
@@ -904,7 +1127,7 @@ impl Search<'_, '_> {
             let mut f = [0.0; 6];
             self.req
                 .base
-                .eval(self.time(self.grid.xi[i], trial.big_t), &mut f);
+                .eval(self.time(xi, trial.big_t), self.req.coefficients, &mut f);
             for (k, fk) in f.iter_mut().enumerate() {
                 *fk += cont[k * nv..(k + 1) * nv]
                     .iter()
@@ -1132,6 +1355,30 @@ impl Search<'_, '_> {
         let nj = self.grid.functions;
         let orders = self.grid.orders;
         let mut out = [0.0f64; 3];
+        if matches!(self.req.base, Base::Blend { .. }) {
+            // The omitted term of the whole flat output `y = target - g + Phi g`: `y^(m) =
+            // (Phi g)^(m) - g^(m)` (m >= 1).
+            let mut g = [0.0; MAX_ORDER + 1];
+            for i in 0..self.grid.len() {
+                let xi = self.grid.xi[i];
+                let Some(g) = self.amplitude_at(xi, trial.big_t, &mut g) else {
+                    break;
+                };
+                for (k, o) in out.iter_mut().enumerate() {
+                    let lk = self.req.limits.rate(k + 1);
+                    let m = 2 * (n + 1) + k + 1;
+                    if lk <= 0.0 || m >= orders {
+                        continue;
+                    }
+                    let y = self
+                        .grid
+                        .product_derivative(i, &trial.weights, trial.big_t, g, m)
+                        - g[m];
+                    *o = (*o).max((c * y).abs() / lk);
+                }
+            }
+            return out;
+        }
         for (k, o) in out.iter_mut().enumerate() {
             let lk = self.req.limits.rate(k + 1);
             let m = 2 * (n + 1) + k + 1;

@@ -174,7 +174,10 @@ impl TransitionBasis {
         (-self.config.beta * w.powf(-self.config.power)).exp()
     }
 
-    /// The jet of `B` in `xi` (zero outside `(0, 1)`).
+    /// The jet of `B` in `xi` (zero outside `(0, 1)`): the direct expansion of `exp(-beta
+    /// w^-p)` where all its coefficients are finite, else (near the ends, where they overflow)
+    /// [`TransitionBasis::bump_jet_scaled`]. Where both are finite they agree to 3e-12
+    /// relative up to order 60 (test `scaled_bump_jet_agrees_and_stays_finite`).
     pub fn bump_jet(&self, xi: f64, order: usize) -> Jet {
         if xi <= 0.0 || xi >= 1.0 {
             return Jet::constant(0.0, order);
@@ -182,7 +185,52 @@ impl TransitionBasis {
         let mut w = Jet::constant(4.0 * xi * (1.0 - xi), order);
         w.set_coeff(1, 4.0 * (1.0 - 2.0 * xi));
         w.set_coeff(2, -4.0);
-        (w.powf(-self.config.power) * (-self.config.beta)).exp()
+        let direct = (w.powf(-self.config.power) * (-self.config.beta)).exp();
+        if direct.is_finite() {
+            direct
+        } else {
+            self.bump_jet_scaled(xi, order)
+        }
+    }
+
+    /// The jet of `B` in `xi` computed in a scaled variable `xi = xi0 + h sigma`, like the
+    /// paper bump's ([`crate::bump`]): `B = exp(G0) exp(G0 (u^-p - 1))` with `u = w / w0`
+    /// and `G0 = -beta w0^-p`, `h = d / (2 + 2 p |G0|)` (`d` the distance to the nearer end)
+    /// so that the exponent's coefficients in `sigma` stay below 1/2, then unscaled in log
+    /// space, `ln |B_k| = G0 + ln |E_k| - k ln h`: finite and correct where the direct
+    /// expansion's coefficients overflow (within about `1e-3` of the ends at order 40), 0 only
+    /// where the true value underflows.
+    pub fn bump_jet_scaled(&self, xi: f64, order: usize) -> Jet {
+        if xi <= 0.0 || xi >= 1.0 {
+            return Jet::constant(0.0, order);
+        }
+        let p = self.config.power;
+        let w0 = 4.0 * xi * (1.0 - xi);
+        let ln_w0 = (4.0 * xi).ln() + (1.0 - xi).ln();
+        let g0 = -self.config.beta * (-p * ln_w0).exp();
+        let dist = xi.min(1.0 - xi);
+        let ln_h = dist.ln() - (2.0 + 2.0 * p * g0.abs()).ln();
+        if g0.is_infinite() || g0 + (-(order as f64) * ln_h).max(0.0) < BUMP_UNDERFLOW_LN {
+            // Every coefficient |B_k| <= exp(G0 - k ln h) is below the smallest subnormal (G0
+            // overflows to -inf only far inside that region).
+            return Jet::constant(0.0, order);
+        }
+        let h = ln_h.exp();
+        let mut u = Jet::constant(1.0, order);
+        u.set_coeff(1, 4.0 * (1.0 - 2.0 * xi) * h / w0);
+        u.set_coeff(2, -4.0 * h * h / w0);
+        let mut g = (u.powf(-p) - 1.0) * g0;
+        g.set_coeff(0, 0.0);
+        let e = g.exp();
+        let mut out = Jet::constant(0.0, order);
+        for k in 0..=order {
+            let ek = e.coeff(k);
+            if ek != 0.0 {
+                let mag = (g0 + ek.abs().ln() - k as f64 * ln_h).exp();
+                out.set_coeff(k, mag.copysign(ek));
+            }
+        }
+        out
     }
 
     /// `Phi_j(xi)` for every `j` into `out` (`J` values; 0 before 0, `Phi_j(1)` after 1).
@@ -287,6 +335,9 @@ impl TransitionBasis {
         out
     }
 }
+
+/// Below this natural logarithm every coefficient of the bump's jet underflows in `f64`.
+const BUMP_UNDERFLOW_LN: f64 = -800.0;
 
 /// `P_0(u) .. P_{len-1}(u)` into `out`.
 fn legendre(u: f64, out: &mut [f64]) {
@@ -459,6 +510,21 @@ impl Move {
         tr.phi_jet_in_time(tau, order) * self.amplitude
     }
 
+    /// The jet in `t` of the move's transition `Phi((t - t1) / T1)` alone (0 before `t1`, 1
+    /// after `t1 + T1`), for a move whose amplitude is a trajectory. No allocation.
+    pub fn transition_jet(&self, basis: &TransitionBasis, t: f64, order: usize) -> Jet {
+        let tau = t - self.start;
+        if tau >= self.duration {
+            return Jet::constant(1.0, order);
+        }
+        let tr = TransitionRef {
+            basis,
+            weights: &self.weights,
+            duration: self.duration,
+        };
+        tr.phi_jet_in_time(tau, order)
+    }
+
     /// The move's contribution to the cart motion `f = sum_{l <= N} c_l y^(2l)`, and its
     /// derivatives, at `t`: `out[k] = f^(k)` for `k < out.len()` (`2N + out.len() - 1 <=
     /// MAX_ORDER`). No allocation.
@@ -520,6 +586,33 @@ impl TransitionRef<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn scaled_bump_jet_agrees_and_stays_finite() {
+        let b = TransitionBasis::new(&BasisConfig::default()).unwrap();
+        for xi in [
+            1e-300, 1e-100, 1e-20, 1e-8, 1e-5, 1e-3, 1e-2, 3e-2, 0.1, 0.3, 0.5, 0.7, 0.99, 0.999999,
+        ] {
+            for order in [5usize, 20, 40, 60] {
+                let direct = b.bump_jet(xi, order);
+                let scaled = b.bump_jet_scaled(xi, order);
+                assert!(
+                    direct.is_finite() && scaled.is_finite(),
+                    "xi {xi} order {order}"
+                );
+                let top = (0..=order).fold(0.0f64, |m, k| m.max(scaled.coeff(k).abs()));
+                for k in 0..=order {
+                    let (d, s) = (direct.coeff(k), scaled.coeff(k));
+                    // Relative where the coefficient matters; coefficients 1e-30 below the
+                    // largest are cancellation residue in either form.
+                    assert!(
+                        (d - s).abs() <= 3e-12 * s.abs().max(1e-30 * top),
+                        "xi {xi} order {order} k {k}: {d} vs {s}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn clenshaw_matches_the_recurrence() {

@@ -12,6 +12,7 @@
 //!   checked against the configuration and the limits instead of searched again.
 
 use crate::error::{PlanError, PlanInput};
+use crate::jet::Jet;
 use crate::limits::{DriveLimits, Exceeded, Limit, LimitError, LimitReport, MoveEnd, Peak, Peaks};
 use crate::mintime::{Base, MoveRequest, TimeOptimizer, LIMIT_TOLERANCE};
 use crate::plan::{Planner, PlannerConfig, MAX_TERMS, MAX_TIME};
@@ -234,18 +235,10 @@ fn minimal(
     if !limits.any_rate() {
         return Err(LimitError::Unbounded);
     }
-    let (Some(start), Some(target)) = (config.y0.as_constant(), config.yt.as_constant()) else {
-        return Err(LimitError::NonConstantTrajectories {
-            input: if config.y0.as_constant().is_none() {
-                PlanInput::Y0
-            } else {
-                PlanInput::YT
-            },
-            y0: config.y0.source().to_string(),
-            yt: config.yt.source().to_string(),
-        });
-    };
-    limits.check_position(MoveEnd::Start, start)?;
+    let (start, target, amplitude) = blend(config)?;
+    if let Some(start) = start {
+        limits.check_position(MoveEnd::Start, start)?;
+    }
     limits.check_position(MoveEnd::Target, target)?;
     if !(config.t0.is_finite() && config.t0.abs() <= MAX_TIME) {
         return Err(LimitError::Plan(PlanError::BadStartTime {
@@ -253,21 +246,28 @@ fn minimal(
             max: MAX_TIME,
         }));
     }
-    let amplitude = target - start;
-    if amplitude == 0.0 {
+    if amplitude == 0.0 && start.is_some() {
         // Nothing moves: the fixed plan is the rest state, whatever its duration.
         return fixed(config, limits);
     }
     let n_terms = config.n_terms.clamp(MINIMAL_TERMS, MAX_TERMS);
     let gf = optimizer.generating_functions(&config.profile, n_terms + 1)?;
     let c = gf.input_coefficients().to_vec();
+    let (y0, t0) = (&config.y0, config.t0);
+    let flat = move |t: f64, order: usize| y0.eval_jet(&Jet::variable(t - t0, order));
     let req = MoveRequest {
         start: config.t0,
         amplitude,
         coefficients: &c[..=n_terms],
         omitted: Some(c[n_terms + 1]),
         limits: *limits,
-        base: Base::Rest(start),
+        base: match start {
+            Some(start) => Base::Rest(start),
+            None => Base::Blend {
+                flat: &flat,
+                target,
+            },
+        },
     };
     let mv = optimizer.minimal_move(&req)?;
     let transition = Transition::new(
@@ -293,6 +293,33 @@ fn minimal(
             series_ratio: mv.series_ratio,
         },
         shape: Some(mv.shape),
+    })
+}
+
+/// The start of a minimal move (`None` for a non-constant `y0`: the move blends from its
+/// running planned motion, [`Base::Blend`]), the target (a constant `yT`: the move ends at
+/// rest) and the amplitude `target - y0(t0)` its plain data records.
+fn blend(config: &PlannerConfig) -> Result<(Option<f64>, f64, f64), LimitError> {
+    let Some(target) = config.yt.as_constant() else {
+        return Err(LimitError::NonConstantTrajectories {
+            input: PlanInput::YT,
+            y0: config.y0.source().to_string(),
+            yt: config.yt.source().to_string(),
+        });
+    };
+    Ok(match config.y0.as_constant() {
+        Some(start) => (Some(start), target, target - start),
+        None => {
+            let y0 = config.y0.eval_jet(&Jet::variable(0.0, 0)).value();
+            if !y0.is_finite() {
+                return Err(LimitError::Plan(PlanError::BadTrajectory {
+                    what: PlanInput::Y0,
+                    t: 0.0,
+                    source_text: config.y0.source().to_string(),
+                }));
+            }
+            (None, target, target - y0)
+        }
     })
 }
 
@@ -348,21 +375,11 @@ pub fn minimal_from_move(
 ) -> Result<MotionPlan, LimitError> {
     limits.validate()?;
     let bad = |what: &'static str, value: f64| LimitError::CarriedMove { what, value };
-    let (Some(start), Some(target)) = (config.y0.as_constant(), config.yt.as_constant()) else {
-        return Err(LimitError::NonConstantTrajectories {
-            input: if config.y0.as_constant().is_none() {
-                PlanInput::Y0
-            } else {
-                PlanInput::YT
-            },
-            y0: config.y0.source().to_string(),
-            yt: config.yt.source().to_string(),
-        });
-    };
+    let (_, _, amplitude) = blend(config)?;
     if mv.start.to_bits() != config.t0.to_bits() {
         return Err(bad("start", mv.start));
     }
-    if mv.amplitude.to_bits() != (target - start).to_bits() {
+    if mv.amplitude.to_bits() != amplitude.to_bits() {
         return Err(bad("amplitude", mv.amplitude));
     }
     if !(mv.duration.is_finite() && mv.duration > 0.0) {

@@ -2,6 +2,8 @@
 //! 1 ms and 0.1 ms on the planned cart motion, series convergence, fixed-timing reports, and
 //! every refusal.
 
+use planner::jet::Jet;
+use planner::shape::cart_from_flat;
 use planner::{
     plan_with_limits, Base, BeamProfile, DriveLimits, Expr, GeneratingFunctions, Limit, LimitError,
     MoveEnd, MoveRequest, OptimizerSettings, Planner, PlannerConfig, TimeOptimizer, Timing,
@@ -315,7 +317,7 @@ fn refusals() {
         })
     ));
     let cfg2 = PlannerConfig {
-        y0: Expr::parse("0.3*cos(t)", "t").unwrap(),
+        yt: Expr::parse("0.1*cos(t)", "t").unwrap(),
         ..cfg.clone()
     };
     assert!(matches!(
@@ -335,4 +337,92 @@ fn refusals() {
         base: Base::Motion(&fast),
     });
     assert!(matches!(r, Err(LimitError::Infeasible { .. })), "{r:?}");
+}
+
+/// A move from a running, non-constant `y0` to rest: the flat output `y0 psi + yT (1 - psi)`
+/// with the optimized transition. The planned cart motion is continuous with `y0`'s at `t0`
+/// (every derivative the outputs show), respects the limits at 1 ms and 0.1 ms over the move,
+/// ends at rest at the target, and its series converges; the duration is longer than the
+/// rest-to-rest lower bound over the same distance only by what the running motion costs.
+#[test]
+fn minimal_move_from_a_running_trajectory() {
+    let mut opt = TimeOptimizer::new(&OptimizerSettings::default()).unwrap();
+    for (name, base, y0) in [
+        ("paper", PlannerConfig::paper_example1(), "0.3*cos(t)"),
+        (
+            "paper",
+            PlannerConfig::paper_example1(),
+            "0.3 + 0.1*sin(2*t)",
+        ),
+        ("nonuniform", nonuniform(), "0.1*cos(2*t) + 0.1"),
+    ] {
+        let cfg = PlannerConfig {
+            y0: Expr::parse(y0, "t").unwrap(),
+            yt: Expr::parse("0", "t").unwrap(),
+            t0: 0.5,
+            ..base
+        };
+        for (v, a, j) in SETS {
+            let l = limits(v, a, j);
+            let plan = plan_with_limits(&cfg, &l, Timing::Minimal, &mut opt)
+                .unwrap_or_else(|e| panic!("{name} {y0} {v}/{a}/{j}: {e}"));
+            let p = &plan.planner;
+            let (t0, big_t) = (p.config().t0, p.config().duration);
+            let worst = check_limits(p, &l);
+            assert!(
+                plan.report.series_ratio <= 1e-12,
+                "{name} {y0}: series {}",
+                plan.report.series_ratio
+            );
+            // Continuity with y0's planned cart motion at t0 (the series of y0 alone).
+            let c = p.input_coefficients();
+            let (mut a6, mut b6) = ([0.0; 6], [0.0; 6]);
+            for dt in [-1e-3, 0.0, 1e-9] {
+                p.input_derivatives(t0 + dt, &mut a6);
+                let y = cfg.y0.eval_jet(&Jet::variable(dt, 2 * c.len() + 4));
+                cart_from_flat(&y, c, &mut b6);
+                for k in 0..4 {
+                    let scale = 1.0 + b6[k].abs();
+                    assert!(
+                        (a6[k] - b6[k]).abs() <= 1e-12 * scale,
+                        "{name} {y0}: f^({k}) at t0{dt:+}: {} vs {}",
+                        a6[k],
+                        b6[k]
+                    );
+                }
+            }
+            // At rest at the target after the move.
+            p.input_derivatives(t0 + big_t, &mut a6);
+            assert!(a6[0].abs() < 1e-15, "{name}: end {}", a6[0]);
+            assert!(a6[1..4].iter().all(|d| d.abs() < 1e-12), "{a6:?}");
+            println!(
+                "{name} y0 = {y0}, limits {v}/{a}/{j}: T = {big_t:.4} s, N = {}, peaks/limits \
+                 {:.6} {:.6} {:.6}, series {:.1e}",
+                p.config().n_terms,
+                worst[0],
+                worst[1],
+                worst[2],
+                plan.report.series_ratio
+            );
+        }
+    }
+}
+
+/// The optimized transition's jet stays finite as `t` approaches the move's ends (it used to be
+/// NaN within about 1e-9 s of the start, where the bump's direct Taylor expansion overflows):
+/// every derivative the cart motion shows is finite and, so close to the start, at rest.
+#[test]
+fn minimal_move_is_finite_next_to_its_ends() {
+    let mut opt = TimeOptimizer::new(&OptimizerSettings::default()).unwrap();
+    let cfg = PlannerConfig::paper_example1();
+    let plan = plan_with_limits(&cfg, &limits(0.5, 2.0, 20.0), Timing::Minimal, &mut opt).unwrap();
+    let (t0, big_t) = (plan.planner.config().t0, plan.planner.config().duration);
+    let mut d = [0.0; 6];
+    for dt in [5e-324, 1e-300, 1e-100, 1e-12, 1e-9, 1e-6] {
+        for t in [t0 + dt, t0 + big_t - dt] {
+            plan.planner.input_derivatives(t, &mut d);
+            assert!(d.iter().all(|v| v.is_finite()), "t = {t}: {d:?}");
+            assert!(d[1..].iter().all(|v| v.abs() < 1e-30), "t = {t}: {d:?}");
+        }
+    }
 }
