@@ -70,3 +70,45 @@ def test_minimal_timing_without_a_limit_is_refused(beam_md, beam_dir):
     errors = [m for status, _, m in inst.messages if status == 3]
     inst.slave.freeInstance()
     assert any("planner.timing" in m for m in errors), errors
+
+
+@pytest.mark.parametrize("modes", [0, 30])
+@pytest.mark.parametrize("lims", [s[0] for s in LIMIT_SETS])
+def test_minimal_move_from_a_running_y0(beam_md, beam_dir, lims, modes):
+    """A minimal move that starts from a running, non-constant planner.y0 (the beam vibrating
+    with it): the planned motion is continuous at the start of the move, respects the limits
+    from there on (at 1 ms), and the beam is at rest after it, tip on the planned tip."""
+    params = {"planner__timing": "minimal", "planner__y0": "0.3 + 0.1*sin(2*t)", "planner__t0": 0.5}
+    if modes:
+        params["model__modes"] = modes
+    inst = Instance(beam_md, beam_dir)
+    inst.initialize(**params, **{k.replace(".", "__"): x for k, x in limits(*lims).items()})
+    duration = inst.get("move.duration")
+    h = 1e-3
+    names = ["ff.position", "ff.velocity", "ff.acceleration", "ff.jerk", "tip.position",
+             "ff.tipPosition", "beam.vibrationEnergy"]
+    rows, times = [inst.get_reals(names)], [0.0]
+    for _ in range(int(np.ceil((0.5 + duration + 0.5) / h))):
+        inst.step(h)
+        rows.append(inst.get_reals(names))
+        times.append(inst.time)
+    exceeded = inst.get("limits.exceeded")
+    inst.free()
+    data, t = np.array(rows), np.array(times)
+    during = t >= 0.5 - 1e-12
+    ratios = np.max(np.abs(data[during, 1:4]), axis=0) / np.array(lims)
+    jumps = np.max(np.abs(np.diff(data[:, :3], axis=0)), axis=0)
+    tip = np.max(np.abs(data[:, 4] - data[:, 5]))
+    before, after = data[t < 0.5, 6], data[t >= 0.5 + duration, 6]
+    print(f"limits {lims}, modes {modes or 'default'}: move.duration {duration:.4f} s, "
+          f"peak/limit {ratios}, largest 1 ms change of f, f', f'' {jumps}, energy before the "
+          f"move up to {before.max():.2e} J, after {after.max():.2e} J, max |tip - ff.tip| {tip:.2e} m")
+    assert before.max() > 1e-6  # the beam vibrates with y0 before the move
+    assert np.all(ratios <= 1.0 + 1e-6)
+    assert np.max(ratios) > 1.0 - 1e-2  # a limit is reached: the move is not merely slow
+    # Continuity at the start of the move: no 1 ms change of f, f', f'' beyond what the next
+    # derivative's limit allows (y0's own rates are below the limits before the move).
+    assert np.all(jumps <= np.array(lims) * h * (1.0 + 1e-6))
+    assert after.max() <= 1e-20
+    assert tip <= 1e-10
+    assert not exceeded

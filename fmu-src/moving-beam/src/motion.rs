@@ -7,10 +7,11 @@
 //!   motion are measured over the move; each exceeded limit becomes a warning at exit of
 //!   initialization (peak, where, and the shortest `planner.T` of the same shape that respects
 //!   it) and `limits.exceeded` is true.
-//! - `minimal`: the shortest rest-to-rest move whose planned cart motion respects every limit
-//!   (`planner::plan_with_limits`, `Timing::Minimal`: a weighted Gevrey transition from a linear
-//!   program and a search on the duration); `planner.T` is not used, `planner.N` is raised to
-//!   at least `planner::timing::MINIMAL_TERMS`.
+//! - `minimal`: the shortest move to rest at a constant `planner.yT` whose planned cart motion
+//!   respects every limit (`planner::plan_with_limits`, `Timing::Minimal`: a weighted Gevrey
+//!   transition from a linear program and a search on the duration), from rest at a constant
+//!   `planner.y0` or from the running planned motion of a non-constant one; `planner.T` is not
+//!   used, `planner.N` is raised to at least `planner::timing::MINIMAL_TERMS`.
 //!
 //! The travel `[limits.positionMin, limits.positionMax]` is unbounded by default: a lower bound
 //! at or below `-UNBOUNDED_TRAVEL`, an upper one at or above `UNBOUNDED_TRAVEL`, is none (an

@@ -48,6 +48,7 @@
 //! [`SERIES_LIMIT_RATIO`] of `L_k` (k = 1, 2, 3) on the grid, else `N` is raised (up to
 //! [`MAX_TERMS`]) or the move lengthened.
 
+use crate::bump::MAX_DURATION;
 use crate::error::PlanError;
 use crate::genfun::GeneratingFunctions;
 use crate::jet::{Jet, MAX_ORDER};
@@ -763,7 +764,9 @@ impl Search<'_, '_> {
         let mut stale = 0;
         let g = |s: f64| if s.is_finite() { s.ln() } else { f64::INFINITY };
         let (mut fa, mut fb) = (g(lo_s), g(hi.s));
-        while hi.big_t - lo_t > tol {
+        // The tolerance, or a few ulps of the duration where those are wider (durations of
+        // 1e12 s and beyond, which only hopeless requests reach): the loop always ends.
+        while hi.big_t - lo_t > tol.max(8.0 * f64::EPSILON * hi.big_t) {
             let width = hi.big_t - lo_t;
             let m = if lo_t > 0.0 && fa.is_finite() && fa > fb {
                 let (la, lb) = (lo_t.ln(), hi.big_t.ln());
@@ -843,6 +846,10 @@ impl Search<'_, '_> {
             hi = self.solve(t, Some(&hi.active))?;
             self.refine(&hi)?;
             hi = self.solve(t, Some(&hi.active))?;
+            if hi.s > 1.0 {
+                // Longer is not always feasible with a running base motion.
+                return Err(self.infeasible(t, Some(hi)));
+            }
             ratio = self.series_ratio(&hi);
         }
         Ok((hi, ratio))
@@ -853,9 +860,14 @@ impl Search<'_, '_> {
     }
 
     /// Assembles and solves the program for duration `T` (a program with a non-finite entry,
-    /// from a running trajectory that is not finite at some point of this duration, is an
-    /// infeasible trial).
+    /// from a running trajectory that is not finite at some point of this duration, and a
+    /// duration beyond [`MAX_DURATION`] are infeasible trials).
     fn solve(&mut self, big_t: f64, warm: Option<&[Constraint]>) -> Result<Trial, LimitError> {
+        if !(big_t.is_finite() && big_t <= MAX_DURATION) {
+            // Beyond the planner's longest move (an extrapolation from a huge peak ratio, or
+            // doublings of a hopeless request): infeasible, the search ends in an error.
+            return Ok(self.failed(big_t));
+        }
         let (lp, floor) = self.assemble(big_t);
         if !(lp.rows.iter().all(|v| v.is_finite())
             && lp.row_hi.iter().all(|v| !v.is_nan())
@@ -1416,10 +1428,18 @@ impl Search<'_, '_> {
                     });
                 worst
             }
-            _ => (Limit::PositionMax, f64::NAN, l.position_max),
+            // No program solved at any duration tried: the first limited rate, unmet at any.
+            _ => Limit::RATES
+                .iter()
+                .enumerate()
+                .find(|(k, _)| l.rate(k + 1) > 0.0)
+                .map_or(
+                    (Limit::PositionMax, f64::NAN, l.position_max),
+                    |(k, lim)| (*lim, f64::INFINITY, l.rate(k + 1)),
+                ),
         };
         LimitError::Infeasible {
-            longest: t,
+            longest: t.min(MAX_DURATION),
             limit,
             peak,
             allowed,

@@ -426,3 +426,50 @@ fn minimal_move_is_finite_next_to_its_ends() {
         }
     }
 }
+
+/// A running `y0` that is singular inside every long move, or whose own rates exceed the
+/// limits: refused (or planned short of the singularity) within a bounded search, never a
+/// non-finite plan.
+#[test]
+fn hostile_running_trajectories_end_in_a_plan_or_an_error() {
+    let mut opt = TimeOptimizer::new(&OptimizerSettings::default()).unwrap();
+    let only = std::env::var("Y0_ONLY").ok();
+    for y0 in [
+        "1/(t-1)",
+        "0.2*cos(3*t) + 0.1",
+        "sqrt(1 - t)",
+        "0.3*exp(40*t)",
+    ] {
+        if only.as_deref().is_some_and(|o| o != y0) {
+            continue;
+        }
+        let cfg = PlannerConfig {
+            y0: Expr::parse(y0, "t").unwrap(),
+            yt: Expr::parse("0", "t").unwrap(),
+            t0: 0.0,
+            ..PlannerConfig::paper_example1()
+        };
+        let start = std::time::Instant::now();
+        let r = plan_with_limits(&cfg, &limits(0.5, 2.0, 20.0), Timing::Minimal, &mut opt);
+        let took = start.elapsed().as_secs_f64();
+        match &r {
+            Ok(plan) => {
+                let p = &plan.planner;
+                let mut d = [0.0; 6];
+                for i in 0..=1000 {
+                    p.input_derivatives(
+                        p.config().t0 + p.config().duration * i as f64 / 1000.0,
+                        &mut d,
+                    );
+                    assert!(d.iter().all(|v| v.is_finite()), "{y0}: {d:?}");
+                }
+                println!(
+                    "{y0}: planned, T = {:.4} s ({took:.2} s)",
+                    p.config().duration
+                );
+            }
+            Err(e) => println!("{y0}: refused: {e} ({took:.2} s)"),
+        }
+        assert!(took < 20.0, "{y0}: {took} s");
+    }
+}
