@@ -22,6 +22,10 @@
 //! Size: about `FMU_FUZZ_CALLS` FMI calls in total (default 20,000, the `make test` run); the
 //! generator is seeded with `FMU_FUZZ_SEED` (default 0, so a run is reproducible). The long run:
 //! `FMU_FUZZ_CALLS=1000000 FMU_FUZZ_SEED=1 cargo test -p fmu-e2e --release --test call_fuzz -- --nocapture`.
+//!
+//! The FMI 3.0 Co-Simulation FMUs of both models get the same fuzz through their `fmi3Xxx`
+//! functions, with the same pools and oracles in FMI 3.0 terms ([`fmi3`]; also `FMU_FUZZ_CALLS`
+//! calls, half per FMU, so the long run makes about 10^6 FMI 2.0 and 10^6 FMI 3.0 calls).
 
 use std::ffi::{c_int, CStr, CString};
 use std::ptr::{null, null_mut};
@@ -30,6 +34,9 @@ use fmu_e2e::abi::*;
 use fmu_e2e::{VarType, Variable};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+#[path = "call_fuzz/fmi3.rs"]
+mod fmi3;
 
 /// Calls in one generated sequence (at most; a few ops make two or three calls).
 const OPS_PER_CASE: usize = 120;
@@ -42,6 +49,17 @@ fn total_calls() -> usize {
                 .unwrap_or_else(|e| panic!("FMU_FUZZ_CALLS={s:?}: {e}"))
         })
         .unwrap_or(20_000)
+}
+
+/// The generator's seed: `FMU_FUZZ_SEED`, default 0 (so a run is reproducible).
+fn seed() -> u64 {
+    std::env::var("FMU_FUZZ_SEED")
+        .ok()
+        .map(|s| {
+            s.parse()
+                .unwrap_or_else(|e| panic!("FMU_FUZZ_SEED={s:?}: {e}"))
+        })
+        .unwrap_or(0)
 }
 
 /// Whether to deserialize validly sealed envelopes around bit-flipped bodies (default; off with
@@ -939,13 +957,7 @@ fn random_call_sequences_never_crash_and_refusals_are_errors() {
     let calls = total_calls();
     // Sequences of 1..=OPS_PER_CASE ops (about OPS_PER_CASE / 2 on average, some of them bursts).
     let cases = calls.div_ceil(OPS_PER_CASE);
-    let seed: u64 = std::env::var("FMU_FUZZ_SEED")
-        .ok()
-        .map(|s| {
-            s.parse()
-                .unwrap_or_else(|e| panic!("FMU_FUZZ_SEED={s:?}: {e}"))
-        })
-        .unwrap_or(0);
+    let seed = seed();
     let mut seed_bytes = [0u8; 32];
     seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
     let mut runner = TestRunner::new_with_rng(

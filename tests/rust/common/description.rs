@@ -1,6 +1,11 @@
 //! The few facts the tests need from `modelDescription.xml`, read with quick-xml independently
 //! of the `model-description` crate that wrote it: GUID, modelIdentifier, and every
 //! ScalarVariable's name, value reference, type, causality and variability.
+//!
+//! FMI 3.0 descriptions are read too: the `instantiationToken` stands for the GUID, the
+//! variable elements `<Float64>`, `<Int32>`, `<Boolean>`, `<String>` map onto the FMI 2.0 types
+//! Real, Integer, Boolean, String, and a `<Dimension start="n"/>` makes the variable an array
+//! of `n` elements ([`Variable::array_len`]).
 
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
@@ -33,12 +38,17 @@ pub struct Variable {
     pub causality: String,
     /// `variability` attribute (`continuous` when absent).
     pub variability: String,
+    /// FMI 3.0 arrays: the number of elements (the product of the `<Dimension start>`s);
+    /// `None` for a scalar.
+    pub array_len: Option<usize>,
 }
 
 /// The parsed description.
 #[derive(Debug, Clone)]
 pub struct Description {
-    /// `guid`.
+    /// `fmiVersion` (`2.0` or `3.0`).
+    pub fmi_version: String,
+    /// `guid` (FMI 3.0: `instantiationToken`).
     pub guid: String,
     /// `modelIdentifier` of `<CoSimulation>`.
     pub model_identifier: String,
@@ -76,13 +86,55 @@ impl Description {
         let mut model_identifier = None;
         let mut variables = Vec::new();
         let mut current: Option<(String, u32, String, String)> = None;
+        let mut fmi_version = String::new();
         loop {
             let event = reader
                 .read_event()
                 .map_err(|e| E2eError::Xml(format!("at byte {}: {e}", reader.buffer_position())))?;
             match event {
                 Event::Start(e) | Event::Empty(e) => match e.name().as_ref() {
-                    b"fmiModelDescription" => guid = Some(required(&e, "guid")?),
+                    b"fmiModelDescription" => {
+                        fmi_version = required(&e, "fmiVersion")?;
+                        guid = Some(if fmi_version.starts_with('3') {
+                            required(&e, "instantiationToken")?
+                        } else {
+                            required(&e, "guid")?
+                        });
+                    }
+                    tag @ (b"Float64" | b"Int32" | b"Boolean" | b"String")
+                        if fmi_version.starts_with('3') =>
+                    {
+                        let name = required(&e, "name")?;
+                        let vr = required(&e, "valueReference")?;
+                        let value_reference = vr.parse().map_err(|_| {
+                            E2eError::Xml(format!("{name}: valueReference {vr:?} is not a u32"))
+                        })?;
+                        let ty = match tag {
+                            b"Float64" => VarType::Real,
+                            b"Int32" => VarType::Integer,
+                            b"Boolean" => VarType::Boolean,
+                            _ => VarType::String,
+                        };
+                        variables.push(Variable {
+                            name,
+                            value_reference,
+                            ty,
+                            causality: attr(&e, "causality")?.unwrap_or_else(|| "local".into()),
+                            variability: attr(&e, "variability")?
+                                .unwrap_or_else(|| "continuous".into()),
+                            array_len: None,
+                        });
+                    }
+                    b"Dimension" if fmi_version.starts_with('3') => {
+                        let n = required(&e, "start")?;
+                        let n: usize = n.parse().map_err(|_| {
+                            E2eError::Xml(format!("<Dimension start={n:?}> is not a count"))
+                        })?;
+                        let last = variables.last_mut().ok_or_else(|| {
+                            E2eError::Xml("<Dimension> outside a variable".into())
+                        })?;
+                        last.array_len = Some(last.array_len.unwrap_or(1) * n);
+                    }
                     b"CoSimulation" => model_identifier = Some(required(&e, "modelIdentifier")?),
                     b"ScalarVariable" => {
                         let name = required(&e, "name")?;
@@ -111,6 +163,7 @@ impl Description {
                                 ty,
                                 causality,
                                 variability,
+                                array_len: None,
                             });
                         }
                     }
@@ -121,6 +174,7 @@ impl Description {
             }
         }
         Ok(Description {
+            fmi_version,
             guid: guid.ok_or_else(|| E2eError::Xml("no guid".into()))?,
             model_identifier: model_identifier
                 .ok_or_else(|| E2eError::Xml("no CoSimulation modelIdentifier".into()))?,
@@ -185,6 +239,41 @@ mod tests {
         assert_eq!(d.var("out").unwrap().variability, "continuous");
         assert_eq!(d.var("loc").unwrap().causality, "local");
         assert!(matches!(d.var("nope"), Err(E2eError::UnknownVariable(n)) if n == "nope"));
+    }
+
+    const XML3: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t-3}">
+  <CoSimulation modelIdentifier="M3"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="9" causality="independent"/>
+    <String name="s" valueReference="8" causality="parameter" variability="fixed"><Start value="x"/></String>
+    <Float64 name="arr" valueReference="150" causality="output"><Dimension start="11"/></Float64>
+    <Int32 name="n" valueReference="20"/>
+    <Boolean name="b" valueReference="30" causality="output" variability="discrete"/>
+  </ModelVariables>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn parses_fmi3_token_types_and_arrays() {
+        let d = Description::parse(XML3).unwrap();
+        assert_eq!((d.fmi_version.as_str(), d.guid.as_str()), ("3.0", "{t-3}"));
+        let got: Vec<(&str, u32, VarType, Option<usize>)> = d
+            .variables
+            .iter()
+            .map(|v| (v.name.as_str(), v.value_reference, v.ty, v.array_len))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                ("time", 9, VarType::Real, None),
+                ("s", 8, VarType::String, None),
+                ("arr", 150, VarType::Real, Some(11)),
+                ("n", 20, VarType::Integer, None),
+                ("b", 30, VarType::Boolean, None)
+            ]
+        );
+        assert_eq!(d.var("n").unwrap().causality, "local");
+        assert_eq!(d.var("b").unwrap().variability, "discrete");
     }
 
     #[test]

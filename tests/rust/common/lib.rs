@@ -2,9 +2,10 @@
 //! locating the archive the packaging tool wrote, unpacking it, reading the variable names,
 //! value references and GUID from its `modelDescription.xml` (so no test hard-codes a value
 //! reference), finding the Python that has fmpy, and calling the cdylib through its C ABI
-//! ([`abi`]).
+//! ([`abi`]; the FMI 3.0 ABI of the FMI 3.0 FMUs: [`abi3`]).
 
 pub mod abi;
+pub mod abi3;
 pub mod description;
 
 use std::path::{Path, PathBuf};
@@ -132,11 +133,17 @@ pub struct Unpacked {
 }
 
 impl Unpacked {
-    /// Path of the Linux cdylib inside the unpacked FMU.
+    /// Path of the Linux cdylib inside the unpacked FMU (`binaries/linux64/` for FMI 2.0,
+    /// the platform tuple `binaries/<arch>-linux/` for FMI 3.0).
     pub fn library(&self) -> PathBuf {
+        let platform = if self.description.fmi_version.starts_with('3') {
+            format!("{}-linux", std::env::consts::ARCH)
+        } else {
+            "linux64".to_owned()
+        };
         self.dir
             .join("binaries")
-            .join("linux64")
+            .join(platform)
             .join(format!("{}.so", self.description.model_identifier))
     }
 }
@@ -155,6 +162,34 @@ pub fn unpacked_servo() -> &'static Unpacked {
         unpack_once(
             &packaged("ServoAxis").unwrap_or_else(|e| panic!("{e}")),
             "servo",
+        )
+    })
+}
+
+/// `<target dir>/fmu/fmi3/<model>.fmu` (the FMI 3.0 Co-Simulation FMU), or an error telling how
+/// to build it.
+pub fn packaged_fmi3(model: &str) -> Result<PathBuf, E2eError> {
+    packaged(&format!("fmi3/{model}"))
+}
+
+/// The packaged FMI 3.0 `MovingCantileverBeam.fmu`, unpacked once per test process.
+pub fn unpacked_fmi3() -> &'static Unpacked {
+    static CELL: OnceLock<Unpacked> = OnceLock::new();
+    CELL.get_or_init(|| {
+        unpack_once(
+            &packaged_fmi3(MODEL_IDENTIFIER).unwrap_or_else(|e| panic!("{e}")),
+            "fmi3beam",
+        )
+    })
+}
+
+/// The packaged FMI 3.0 `ServoAxis.fmu`, unpacked once per test process.
+pub fn unpacked_fmi3_servo() -> &'static Unpacked {
+    static CELL: OnceLock<Unpacked> = OnceLock::new();
+    CELL.get_or_init(|| {
+        unpack_once(
+            &packaged_fmi3("ServoAxis").unwrap_or_else(|e| panic!("{e}")),
+            "fmi3servo",
         )
     })
 }
