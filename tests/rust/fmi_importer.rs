@@ -6,6 +6,8 @@
 //! (0..4 s, 1 ms steps) moves the tip from 0.3 m to 0 and leaves the beam at rest; the run
 //! agrees with fmpy's (a second independent importer, `fmpy_reference.py`) to 1e-12 at every
 //! communication point; parameters set through the importer take effect.
+//!
+//! The FMI 3.0 FMUs go through the same crate's FMI 3.0 importer ([`fmi3`]).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -14,6 +16,9 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
 use fmu_e2e::{fmu_path, python, target_dir};
+
+#[path = "fmi_importer/fmi3.rs"]
+mod fmi3;
 
 /// Columns compared with fmpy, after `time`.
 const COLUMNS: [&str; 4] = [
