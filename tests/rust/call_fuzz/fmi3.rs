@@ -282,6 +282,12 @@ struct Harness<'a> {
     stats: Stats,
 }
 
+/// Whether a call succeeded: `fmi3OK` or `fmi3Warning` (FMI 3.0, section 2.2.3: the output
+/// values are defined and the computation continues, so the state changes as for OK).
+fn done(st: c_int) -> bool {
+    st == OK || st == WARNING
+}
+
 /// The value count of `v`: its array length or 1.
 fn count(v: &Variable) -> usize {
     v.array_len.unwrap_or(1)
@@ -356,7 +362,7 @@ impl<'a> Harness<'a> {
             matches!(st, OK | WARNING | DISCARD | ERROR),
             "fmi3GetFloat64 of all: {st}"
         );
-        (st == OK).then(|| v.iter().map(|x| x.to_bits()).collect())
+        (done(st)).then(|| v.iter().map(|x| x.to_bits()).collect())
     }
 
     fn taken(&mut self, s: usize) -> Taken {
@@ -406,7 +412,7 @@ impl<'a> Harness<'a> {
                         None
                     };
                     self.check(s, st, before, must, "fmi3EnterInitializationMode");
-                    if st == OK {
+                    if done(st) {
                         let slot = &mut self.slots[s];
                         slot.phase = Phase::Init;
                         slot.time = start;
@@ -417,9 +423,9 @@ impl<'a> Harness<'a> {
                     let st = self.slots[s].inst.call0("fmi3ExitInitializationMode");
                     let must = (known && phase != Phase::Init).then_some("out of order");
                     self.check(s, st, before, must, "fmi3ExitInitializationMode");
-                    self.stats.inits_ok += usize::from(st == OK);
+                    self.stats.inits_ok += usize::from(done(st));
                     self.slots[s].phase = match st {
-                        OK => Phase::Step,
+                        _ if done(st) => Phase::Step,
                         _ if phase == Phase::Init => Phase::Unknown,
                         _ => phase,
                     };
@@ -436,14 +442,14 @@ impl<'a> Harness<'a> {
                 Op::Terminate => {
                     let st = self.slots[s].inst.call0("fmi3Terminate");
                     self.check(s, st, before, None, "fmi3Terminate");
-                    if st == OK {
+                    if done(st) {
                         self.slots[s].phase = Phase::Terminated;
                     }
                 }
                 Op::Reset => {
                     let st = self.slots[s].inst.call0("fmi3Reset");
                     self.check(s, st, before, None, "fmi3Reset");
-                    if st == OK {
+                    if done(st) {
                         let slot = &mut self.slots[s];
                         slot.phase = Phase::Instantiated;
                         slot.time = 0.0;
@@ -511,7 +517,7 @@ impl<'a> Harness<'a> {
                 Op::GetState => {
                     let (st, state) = self.slots[s].inst.get_state();
                     self.check(s, st, before, None, "fmi3GetFMUState");
-                    if st == OK {
+                    if done(st) {
                         assert!(!state.is_null());
                         let t = self.taken(s);
                         self.slots[s].states.push((state, t));
@@ -573,7 +579,7 @@ impl<'a> Harness<'a> {
                         None
                     };
                     self.check(s, st, before, must, "fmi3GetOutputDerivatives");
-                    if st == OK {
+                    if done(st) {
                         assert!(
                             out.iter().all(|x| x.is_finite()),
                             "derivative of {v}: {out:?}"
@@ -695,10 +701,10 @@ impl<'a> Harness<'a> {
             assert_eq!((ev, term, early), (0, 0, 0), "fmi3DoStep flags");
             assert!(last.is_finite(), "lastSuccessfulTime {last}");
         }
-        self.stats.steps_ok += usize::from(st == OK);
+        self.stats.steps_ok += usize::from(done(st));
         self.stats.discarded += usize::from(st == DISCARD);
         let slot = &mut self.slots[s];
-        if st == OK {
+        if done(st) {
             slot.phase = Phase::Step;
             slot.time = t + hv;
             assert!(
@@ -724,7 +730,7 @@ impl<'a> Harness<'a> {
         };
         let st = self.slots[s].inst.set_state(state);
         self.check(s, st, before, None, "fmi3SetFMUState");
-        if st != OK {
+        if !done(st) {
             return;
         }
         let slot = &mut self.slots[s];
@@ -898,7 +904,7 @@ impl<'a> Harness<'a> {
                     };
                     let st = fmu.f::<GetF64>("fmi3GetFloat64")(c, vp, nvr, p, n);
                     self.check(s, st, before, why, &what);
-                    if st == OK {
+                    if done(st) {
                         assert!(v.iter().all(|x| x.is_finite()), "{what}: {v:?}");
                         let mut k = 0;
                         for (_, var) in &resolved {
@@ -936,7 +942,7 @@ impl<'a> Harness<'a> {
                     };
                     let st = fmu.f::<GetBool>("fmi3GetBoolean")(c, vp, nvr, p, n);
                     self.check(s, st, before, why, &what);
-                    if st == OK {
+                    if done(st) {
                         assert!(v.iter().all(|b| *b <= 1), "{what}: {v:?}");
                     }
                 }
@@ -949,7 +955,7 @@ impl<'a> Harness<'a> {
                     };
                     let st = fmu.f::<GetStr>("fmi3GetString")(c, vp, nvr, p, n);
                     self.check(s, st, before, why, &what);
-                    if st == OK {
+                    if done(st) {
                         for p in &v {
                             assert!(!p.is_null(), "{what}: NULL string");
                             assert!(CStr::from_ptr(*p).to_str().is_ok(), "{what}: not UTF-8");
@@ -1012,9 +1018,9 @@ impl<'a> Harness<'a> {
         let exact = bytes == orig;
         let (st, state) = self.slots[s].inst.deserialize(&bytes);
         self.check(s, st, before, must, "fmi3DeserializeFMUState");
-        self.stats.deserialized_ok += usize::from(st == OK);
+        self.stats.deserialized_ok += usize::from(done(st));
         self.stats.mutated_refused += usize::from(must.is_some() && st == ERROR);
-        if st == OK {
+        if done(st) {
             assert!(!state.is_null());
             let t = if exact { taken } else { Taken::unknown() };
             self.slots[s].states.push((state, t));
