@@ -16,7 +16,8 @@
 //! through a forged state); forged FMU states (one field edited, checksum recomputed); extreme
 //! step sizes; values read in Initialization Mode; bad trajectories and durations; profiles
 //! that dip below zero between sample points. ServoAxis gets the classes that apply to it
-//! (states, steps, initialization reads).
+//! (states, steps, initialization reads). The FMI 3.0 FMUs get a handful of them through the
+//! `fmi3Xxx` ABI (class `fmi3`: forged states, hostile expressions, extreme steps; [`fmi3`]).
 
 use std::ffi::c_int;
 use std::io::Read;
@@ -39,6 +40,9 @@ const TIMEOUT: Duration = Duration::from_secs(60);
 const STEP_BOUND: Duration = Duration::from_millis(100);
 
 type Case = (&'static str, &'static str, fn());
+
+#[path = "adversarial/fmi3.rs"]
+mod fmi3;
 
 fn beam() -> &'static Fmu {
     Fmu::get()
@@ -921,6 +925,7 @@ fn all_cases() -> Vec<Case> {
         trajectory_cases(),
         positivity_cases(),
         servo_cases(),
+        fmi3::fmi3_cases(),
     ]
     .concat()
 }
@@ -1058,4 +1063,9 @@ fn profiles_dipping_below_zero_are_refused() {
 #[test]
 fn servo_axis_passes_the_classes_that_apply() {
     run_class("servo");
+}
+
+#[test]
+fn fmi3_abi_passes_forged_states_hostile_expressions_and_extreme_steps() {
+    run_class("fmi3");
 }
