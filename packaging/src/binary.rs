@@ -92,6 +92,38 @@ impl Platform {
     pub fn names() -> String {
         Platform::ALL.map(Platform::folder).join(", ")
     }
+
+    /// The folder under `binaries/` in an FMI 3.0 FMU: the platform tuple of the FMI 3.0
+    /// standard (section 2.5.1.4), `<arch>-<sys>`.
+    pub fn fmi3_folder(self) -> &'static str {
+        match self {
+            Platform::Win32 => "x86-windows",
+            Platform::Win64 => "x86_64-windows",
+            Platform::Linux32 => "x86-linux",
+            Platform::Linux64 => "x86_64-linux",
+            Platform::Darwin64 => "x86_64-darwin",
+            Platform::Aarch64Linux => "aarch64-linux",
+            Platform::Aarch64Darwin => "aarch64-darwin",
+        }
+    }
+
+    /// The FMI 3.0 platform tuples, comma separated (for messages).
+    pub fn fmi3_names() -> String {
+        Platform::ALL.map(Platform::fmi3_folder).join(", ")
+    }
+
+    /// The platform of an FMI 3.0 platform tuple.
+    pub fn from_fmi3_folder(s: &str) -> Result<Platform, String> {
+        Platform::ALL
+            .into_iter()
+            .find(|p| p.fmi3_folder() == s)
+            .ok_or_else(|| {
+                format!(
+                    "unknown FMI 3.0 platform tuple {s:?} (known: {})",
+                    Platform::fmi3_names()
+                )
+            })
+    }
 }
 
 impl fmt::Display for Platform {
@@ -485,6 +517,10 @@ mod tests {
         }
         let e = "amiga".parse::<Platform>().unwrap_err();
         assert!(e.contains("amiga") && e.contains("win64"), "{e}");
+        for p in Platform::ALL {
+            assert_eq!(Platform::from_fmi3_folder(p.fmi3_folder()), Ok(p));
+        }
+        assert!(Platform::from_fmi3_folder("win64").is_err());
         assert_eq!(Platform::Win64.extension(), "dll");
         assert_eq!(Platform::Darwin64.extension(), "dylib");
         assert_eq!(Platform::Aarch64Linux.extension(), "so");

@@ -105,17 +105,21 @@ pub enum PackagingError {
         /// The version asked for.
         limit: &'static str,
     },
-    /// A malformed `--extra-binary` option.
-    #[error("--extra-binary {spec:?}: {reason}; expected MODEL:PLATFORM=PATH, MODEL a modelIdentifier and PLATFORM one of {} (linux64 is built here), e.g. MovingCantileverBeam:win64=path/to/MovingCantileverBeam.dll", Platform::names())]
+    /// A malformed `--extra-binary` (or `--extra-binary-fmi3`) option.
+    #[error("{} {spec:?}: {reason}; expected MODEL:PLATFORM=PATH, MODEL a modelIdentifier and PLATFORM one of {} ({} is built here), e.g. MovingCantileverBeam:{}=path/to/MovingCantileverBeam.dll", fmi.extra_option(), fmi.platform_names(), Platform::Linux64.folder_for(*fmi), Platform::Win64.folder_for(*fmi))]
     ExtraBinarySpec {
+        /// The FMI version of the option.
+        fmi: Fmi,
         /// The option's value.
         spec: String,
         /// What is wrong with it.
         reason: String,
     },
-    /// An `--extra-binary` file that cannot go into the FMU.
-    #[error("--extra-binary {model}:{platform}={}: {problem}", path.display())]
+    /// An extra binary file that cannot go into the FMU.
+    #[error("{} {model}:{}={}: {problem}", fmi.extra_option(), platform.folder_for(*fmi), path.display())]
     ExtraBinary {
+        /// The FMI version of the FMUs it is for.
+        fmi: Fmi,
         /// The modelIdentifier given.
         model: String,
         /// The platform given.
@@ -149,22 +153,67 @@ pub enum PackagingError {
     Zip(#[from] zip::result::ZipError),
 }
 
+impl Platform {
+    /// The folder under `binaries/` in an FMU of version `fmi`.
+    pub fn folder_for(self, fmi: Fmi) -> &'static str {
+        match fmi {
+            Fmi::V2 => self.folder(),
+            Fmi::V3 => self.fmi3_folder(),
+        }
+    }
+}
+
+impl Fmi {
+    /// The command-line option adding extra binaries to the FMUs of this version.
+    pub fn extra_option(self) -> &'static str {
+        match self {
+            Fmi::V2 => "--extra-binary",
+            Fmi::V3 => "--extra-binary-fmi3",
+        }
+    }
+
+    fn platform_names(self) -> String {
+        match self {
+            Fmi::V2 => Platform::names(),
+            Fmi::V3 => Platform::fmi3_names(),
+        }
+    }
+}
+
 /// A library built elsewhere for one model, added as
-/// `binaries/<platform>/<modelIdentifier>.<ext>` (`--extra-binary MODEL:PLATFORM=PATH`).
+/// `binaries/<platform>/<modelIdentifier>.<ext>` to the FMI 2.0 FMU
+/// (`--extra-binary MODEL:PLATFORM=PATH`, PLATFORM an FMI 2.0 folder such as `win64`) or to the
+/// FMI 3.0 FMU (`--extra-binary-fmi3 MODEL:PLATFORM=PATH`, PLATFORM an FMI 3.0 platform tuple
+/// such as `x86_64-windows`; [`ExtraBinary::parse_fmi3`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ExtraBinary {
     /// The modelIdentifier of the FMU it belongs to.
     pub model: String,
-    /// The FMI platform folder.
+    /// The FMI platform.
     pub platform: Platform,
     /// The file to add (symlinks are resolved when it is read).
     pub path: PathBuf,
+    /// The FMI version of the FMU it goes into; it must export that version's functions.
+    pub fmi: Fmi,
 }
 
 impl std::str::FromStr for ExtraBinary {
     type Err = PackagingError;
+    /// `MODEL:PLATFORM=PATH` for the FMI 2.0 FMU.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
+        ExtraBinary::parse(s, Fmi::V2)
+    }
+}
+
+impl ExtraBinary {
+    /// `MODEL:PLATFORM=PATH` for the FMI 3.0 FMU, PLATFORM an FMI 3.0 platform tuple.
+    pub fn parse_fmi3(s: &str) -> Result<ExtraBinary, PackagingError> {
+        ExtraBinary::parse(s, Fmi::V3)
+    }
+
+    fn parse(s: &str, fmi: Fmi) -> Result<ExtraBinary, PackagingError> {
         let refuse = |reason: String| PackagingError::ExtraBinarySpec {
+            fmi,
             spec: s.to_owned(),
             reason,
         };
@@ -180,23 +229,28 @@ impl std::str::FromStr for ExtraBinary {
         if model.is_empty() {
             return Err(refuse("empty model identifier".into()));
         }
-        let platform: Platform = platform.parse().map_err(refuse)?;
+        let platform = match fmi {
+            Fmi::V2 => platform.parse::<Platform>(),
+            Fmi::V3 => Platform::from_fmi3_folder(platform),
+        }
+        .map_err(refuse)?;
         if platform == Platform::Linux64 {
-            return Err(refuse(
-                "linux64 is the platform this tool builds itself".into(),
-            ));
+            return Err(refuse(format!(
+                "{} is the platform this tool builds itself",
+                platform.folder_for(fmi)
+            )));
         }
         Ok(ExtraBinary {
             model: model.to_owned(),
             platform,
             path: PathBuf::from(path),
+            fmi,
         })
     }
-}
 
-impl ExtraBinary {
     fn refuse(&self, problem: ExtraProblem) -> PackagingError {
         PackagingError::ExtraBinary {
+            fmi: self.fmi,
             model: self.model.clone(),
             platform: self.platform,
             path: self.path.clone(),
@@ -266,7 +320,8 @@ impl Default for Options {
 }
 
 /// The archive members of one FMU, given its stripped Linux library: `modelDescription.xml`,
-/// `binaries/linux64/<id>.so`, the checked extra libraries of this model, and the
+/// `binaries/linux64/<id>.so` (FMI 3.0: `binaries/x86_64-linux/`), the checked extra libraries
+/// of this model and FMI version, and the
 /// documentation (page and figures).
 pub fn members(
     entry: &FmuEntry,
@@ -314,18 +369,19 @@ pub fn members(
         ));
     }
     let mut seen = BTreeSet::new();
-    // Libraries built elsewhere are checked against the FMI 2.0 exports: they go into the
-    // FMI 2.0 FMUs only.
-    for x in extra
-        .iter()
-        .filter(|x| x.model == id && entry.fmi == Fmi::V2)
-    {
+    // Libraries built elsewhere go into the FMU of their model and FMI version, checked
+    // against the exports of that FMU's own library (fmi2... or fmi3...).
+    for x in extra.iter().filter(|x| x.model == id && x.fmi == entry.fmi) {
         if !seen.insert(x.platform) {
             return Err(x.refuse(ExtraProblem::Duplicate));
         }
         let bytes = x.read_checked(&required)?;
         out.push(archive::Member::executable(
-            format!("binaries/{}/{id}.{}", x.platform, x.platform.extension()),
+            format!(
+                "binaries/{}/{id}.{}",
+                x.platform.folder_for(x.fmi),
+                x.platform.extension()
+            ),
             bytes,
         ));
     }

@@ -13,7 +13,7 @@ use std::process::ExitCode;
 use packaging::{fmus, package_all, ExtraBinary, Options, PackagingError, Toolchain};
 
 const USAGE: &str = "usage: packaging [--example] [--debug] [--no-zig] \
-[--extra-binary MODEL:PLATFORM=PATH]... [--out DIR]
+[--extra-binary MODEL:PLATFORM=PATH]... [--extra-binary-fmi3 MODEL:PLATFORM=PATH]... [--out DIR]
 
   --example       package the Decay test model (tests/decay) instead of the FMUs
   --debug         debug profile instead of release
@@ -25,10 +25,17 @@ const USAGE: &str = "usage: packaging [--example] [--debug] [--no-zig] \
                   darwin64, aarch64-linux, aarch64-darwin. It must be a shared library of that
                   platform's format and architecture exporting every fmi2 function the FMU's own
                   linux64 library exports
+  --extra-binary-fmi3 MODEL:PLATFORM=PATH
+                  the same for the FMI 3.0 FMU of MODEL (<out>/fmi3/), as
+                  binaries/PLATFORM/MODEL.<dll|dylib|so> with PLATFORM an FMI 3.0 platform tuple:
+                  x86-windows, x86_64-windows, x86-linux, x86_64-darwin, aarch64-linux,
+                  aarch64-darwin; the library must export every fmi3 function of the FMI 3.0
+                  FMU's own x86_64-linux library
   --out DIR       write the .fmu files to DIR (default <target>/fmu; the FMI 3.0 FMUs
                   to DIR/fmi3)
 
-Extra binaries go into the FMI 2.0 FMUs only.";
+--extra-binary libraries go into the FMI 2.0 FMUs only, --extra-binary-fmi3 ones into the
+FMI 3.0 FMUs only.";
 
 fn usage_error(reason: String) -> PackagingError {
     PackagingError::Cargo {
@@ -51,6 +58,12 @@ fn run() -> Result<(), PackagingError> {
                     usage_error("--extra-binary needs MODEL:PLATFORM=PATH".into())
                 })?;
                 options.extra.push(v.parse::<ExtraBinary>()?);
+            }
+            "--extra-binary-fmi3" => {
+                let v = args.next().ok_or_else(|| {
+                    usage_error("--extra-binary-fmi3 needs MODEL:PLATFORM=PATH".into())
+                })?;
+                options.extra.push(ExtraBinary::parse_fmi3(&v)?);
             }
             "--out" => {
                 let d = args

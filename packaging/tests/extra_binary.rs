@@ -4,7 +4,8 @@
 //! refusals: text, a symlink to text, a directory, a dangling symlink, an ELF library without the
 //! exports, the wrong architecture, a PE file for darwin64, a missing function, an unknown model,
 //! a platform given twice, and malformed options; and, on the two real FMUs, that each library
-//! goes only into the FMU it names.
+//! goes only into the FMU it names. `--extra-binary-fmi3`: stand-ins of the fmi3 functions go
+//! into the FMI 3.0 FMU under the FMI 3.0 platform tuples, and an fmi2 library is refused there.
 
 use std::collections::BTreeSet;
 use std::io::Read;
@@ -423,4 +424,101 @@ fn malformed_options_are_refused_naming_the_option() {
     assert_eq!(ok.model, "MovingCantileverBeam");
     assert_eq!(ok.platform, binary::Platform::Win64);
     assert_eq!(ok.path, PathBuf::from("path/to.dll"));
+}
+
+/// The FMI 3.0 FMUs' own stripped `x86_64-linux` library, read from the archive `make fmu`
+/// wrote.
+fn packaged_fmi3_library(id: &str) -> Vec<u8> {
+    let lib = packaged_linux_library(id);
+    let target = match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(d) if !d.is_empty() => Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(d),
+        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("../target"),
+    };
+    let fmu = target.join("fmu").join("fmi3").join(format!("{id}.fmu"));
+    let own = member(&fmu, &format!("binaries/x86_64-linux/{id}.so")).unwrap();
+    assert_ne!(own, lib, "the FMI 3.0 library is its own");
+    own
+}
+
+/// `--extra-binary-fmi3`: stand-ins exporting every fmi3 function of the FMI 3.0 beam's own
+/// library go into its FMI 3.0 FMU under the FMI 3.0 platform tuples and into no FMI 2.0 FMU;
+/// an FMI 2.0 library offered for FMI 3.0 is refused listing the missing fmi3 functions, and
+/// the option's spellings are those of FMI 3.0.
+#[test]
+fn fmi3_extra_binaries_go_into_the_fmi3_fmu_under_the_platform_tuple() {
+    let id = "MovingCantileverBeam";
+    let own = packaged_fmi3_library(id);
+    let required3 =
+        binary::exports_with_prefix(&binary::read_shared_library(&own).unwrap(), "fmi3");
+    assert_eq!(required3.len(), 75);
+    let dir = scratch("fmi3-stand-ins");
+    let src = stub_source(&required3);
+    let win = zig_shared(&dir, "x86_64-windows-gnu", &src, "stub3.dll");
+    let arm = zig_shared(&dir, "aarch64-linux-gnu", &src, "stub3-arm.so");
+    let fmi3 = |platform: &str, path: &Path| {
+        ExtraBinary::parse_fmi3(&format!("{id}:{platform}={}", path.display())).unwrap()
+    };
+    let extras = vec![fmi3("x86_64-windows", &win), fmi3("aarch64-linux", &arm)];
+    let entry = &fmus::FMUS_FMI3[0];
+    assert_eq!((entry.definition)().info.model_identifier, id);
+    let members = packaging::members(entry, &own, &extras).unwrap();
+    let binaries: Vec<(&str, &Vec<u8>)> = members
+        .iter()
+        .filter(|m| m.path.starts_with("binaries/"))
+        .map(|m| (m.path.as_str(), &m.bytes))
+        .collect();
+    let (w, a) = (std::fs::read(&win).unwrap(), std::fs::read(&arm).unwrap());
+    assert_eq!(
+        binaries,
+        [
+            ("binaries/x86_64-linux/MovingCantileverBeam.so", &own),
+            ("binaries/x86_64-windows/MovingCantileverBeam.dll", &w),
+            ("binaries/aarch64-linux/MovingCantileverBeam.so", &a),
+        ]
+    );
+    // Not into the FMI 2.0 FMU of the same model.
+    let two: Vec<String> = packaging::members(&fmus::FMUS[0], &packaged_linux_library(id), &extras)
+        .unwrap()
+        .into_iter()
+        .map(|m| m.path)
+        .filter(|p| p.starts_with("binaries/"))
+        .collect();
+    assert_eq!(two, ["binaries/linux64/MovingCantileverBeam.so"]);
+    // An FMI 2.0 library (fmi2 stubs) offered as an FMI 3.0 one: every fmi3 function missing.
+    let e = packaging::members(entry, &own, &[fmi3("x86_64-windows", &stand_ins().win64)])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!(
+            "--extra-binary-fmi3 {id}:x86_64-windows={}: ",
+            stand_ins().win64.display()
+        )),
+        "{e}"
+    );
+    assert!(
+        e.contains("it does not export 75 of the model's FMI functions"),
+        "{e}"
+    );
+    // Spellings: FMI 3.0 tuples only, x86_64-linux is built here.
+    for (spec, why) in [
+        ("M:win64=x.dll", "unknown FMI 3.0 platform tuple \"win64\""),
+        (
+            "M:x86_64-linux=x.so",
+            "x86_64-linux is the platform this tool builds",
+        ),
+    ] {
+        let e = ExtraBinary::parse_fmi3(spec).unwrap_err().to_string();
+        assert!(
+            e.starts_with(&format!("--extra-binary-fmi3 {spec:?}: ")),
+            "{e}"
+        );
+        assert!(
+            e.contains(why) && e.contains("x86_64-windows"),
+            "{spec}: {e}"
+        );
+    }
+    assert!(
+        "M:x86_64-windows=x.dll".parse::<ExtraBinary>().is_err(),
+        "an FMI 3.0 tuple is no FMI 2.0 folder"
+    );
 }
