@@ -29,7 +29,8 @@
 //!   serialization round trip) gives bitwise the Float64 values (every Float64 variable and
 //!   array) of the moment it was taken, and the state machine's state and time of then.
 //!
-//! Size: [`super::total_calls`] calls in all, half per FMU; seeded with `FMU_FUZZ_SEED`.
+//! Size: at least [`super::total_calls`] calls in all, at least half per FMU (rounds of
+//! sequences until the count is reached); seeded with `FMU_FUZZ_SEED`.
 
 use std::ffi::{c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
@@ -1036,7 +1037,9 @@ fn undeclared(fmi2: &[Variable], fmi3: &[Variable]) -> Vec<u32> {
         .collect()
 }
 
-/// Runs `calls` calls of random sequences on `fmu`; the calls made and what they exercised.
+/// Runs random sequences on `fmu` until at least `calls` calls are made (rounds of
+/// `remaining / OPS_PER_CASE` sequences, each round seeded from `seed` and its index); the
+/// calls made, the sequences run and what they exercised.
 pub(super) fn fuzz(
     fmu: &Fmu3,
     fmi2: &[Variable],
@@ -1044,35 +1047,44 @@ pub(super) fn fuzz(
     calls: usize,
     seed: u64,
 ) -> (usize, usize, Stats) {
-    let cases = calls.div_ceil(OPS_PER_CASE);
-    let mut seed_bytes = [0u8; 32];
-    seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
-    seed_bytes[8] = 3;
-    seed_bytes[9] = fmu.description.model_identifier.len() as u8;
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: cases as u32,
-            failure_persistence: None,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes),
-    );
     let und = undeclared(fmi2, &fmu.description.variables);
     let done = std::cell::Cell::new(0usize);
     let stats = std::cell::Cell::new(Stats::default());
-    let result = runner.run(&prop::collection::vec(op(), 1..=OPS_PER_CASE), |ops| {
-        let mut h = Harness::new(fmu, &und, max_order);
-        h.run(&ops);
-        done.set(done.get() + h.calls);
-        let mut total = stats.get();
-        total.add(&h.stats);
-        stats.set(total);
-        Ok(())
-    });
-    if let Err(e) = result {
-        panic!("{}: {e}", fmu.description.model_identifier);
+    let mut sequences = 0;
+    for round in 0u8.. {
+        let remaining = calls.saturating_sub(done.get());
+        if remaining == 0 {
+            break;
+        }
+        let cases = remaining.div_ceil(OPS_PER_CASE).max(1);
+        sequences += cases;
+        let mut seed_bytes = [0u8; 32];
+        seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
+        seed_bytes[8] = 3;
+        seed_bytes[9] = fmu.description.model_identifier.len() as u8;
+        seed_bytes[10] = round;
+        let mut runner = TestRunner::new_with_rng(
+            Config {
+                cases: cases as u32,
+                failure_persistence: None,
+                ..Config::default()
+            },
+            TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes),
+        );
+        let result = runner.run(&prop::collection::vec(op(), 1..=OPS_PER_CASE), |ops| {
+            let mut h = Harness::new(fmu, &und, max_order);
+            h.run(&ops);
+            done.set(done.get() + h.calls);
+            let mut total = stats.get();
+            total.add(&h.stats);
+            stats.set(total);
+            Ok(())
+        });
+        if let Err(e) = result {
+            panic!("{} (round {round}): {e}", fmu.description.model_identifier);
+        }
     }
-    (done.get(), cases, stats.get())
+    (done.get(), sequences, stats.get())
 }
 
 #[test]
@@ -1098,7 +1110,7 @@ fn fmi3_random_call_sequences_never_crash_and_refusals_are_errors() {
             start.elapsed().as_secs_f64()
         );
         println!("{st:?}");
-        assert!(n >= calls / 4, "only {n} calls made");
+        assert!(n >= calls / 2, "only {n} calls made");
         assert!(st.inits_ok * 200 >= n, "successful initializations: {st:?}");
         assert!(st.steps_ok * 50 >= n, "successful steps: {st:?}");
         assert!(st.deserialized_ok > 0 && st.mutated_refused > 0, "{st:?}");
