@@ -1,7 +1,9 @@
 """The documentation agrees with the packaged FMU.
 
 * docs/interface.md: its variable table is the one generated from the FMU's modelDescription.xml,
-  and every reserved name the FMU already has keeps the reserved causality, variability and type.
+  and every reserved name the FMU already has keeps the reserved causality, variability and type;
+  its FMI 3.0 table is the one generated from the FMI 3.0 FMU's, and lists every FMI 2.0
+  variable with its value reference or as an element of an array of that many elements.
 * documentation/index.html inside the FMU: no heading twice; the natural frequencies it lists for
   the plant are the FMU's own beam.omega1..5 and agree with the exact ones; the figure it shows is
   the plan the FMU runs (ff.position and ff.tipPosition simulated through fmpy, compared point by
@@ -46,6 +48,40 @@ def test_interface_variable_table_is_generated(beam_fmu):
     assert table == variable_table.table(beam_fmu), (
         "docs/interface.md's variable table is stale: paste `python examples/variable_table.py`"
     )
+
+
+def fmi3_beam_fmu(beam_fmu):
+    path = beam_fmu.parent / "fmi3" / beam_fmu.name
+    assert path.exists(), f"packaging did not produce {path}"
+    return path
+
+
+def test_interface_fmi3_variable_table_is_generated(beam_fmu, beam_md):
+    fmu3 = fmi3_beam_fmu(beam_fmu)
+    table = between(INTERFACE.read_text(), "variable-table-fmi3")
+    assert table == variable_table.table(fmu3), (
+        "docs/interface.md's FMI 3.0 variable table is stale: paste "
+        "`python examples/variable_table.py target/fmu/fmi3/MovingCantileverBeam.fmu`"
+    )
+    # Read back from the page: every FMI 2.0 variable is a row with its value reference, or an
+    # element name<i> of an array row whose size counts exactly those elements.
+    listed = {r[0]: r for r in rows(table)}
+    assert listed["time"][1:6] == ["independent", "continuous", "Float64", "1000000", ""]
+    arrays = {n: r for n, r in listed.items() if r[5]}
+    elements = {n: 0 for n in arrays}
+    types = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "String": "String"}
+    for v in beam_md.modelVariables:
+        if v.name in listed:
+            r = listed[v.name]
+            assert (r[1], r[3], r[4]) == (v.causality, types[v.type], str(v.valueReference)), v.name
+            continue
+        base = re.fullmatch(r"(.*?)(\d+)", v.name)
+        assert base and base.group(1) in arrays, f"{v.name} is not in the FMI 3.0 table"
+        elements[base.group(1)] += 1
+    assert set(arrays) == {"shape.w", "shape.v"}
+    for name, r in arrays.items():
+        assert r[5] == f"[{elements[name]}]" == "[11]", (name, r[5], elements[name])
+    assert len(listed) == 1 + len(beam_md.modelVariables) - sum(elements.values()) + len(arrays)
 
 
 def test_reserved_names_keep_their_contract(beam_md):
