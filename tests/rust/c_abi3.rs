@@ -122,7 +122,14 @@ fn instantiation_refuses_bad_arguments_with_a_logged_reason() {
     let env = &log as *const Log as *mut c_void;
     let refused = |name, token, event_mode, required: &[u32], needle: &str| {
         log.lock().unwrap().clear();
-        let c = f.instantiate_raw(name, token, event_mode, required, env, Some(record_log));
+        let c = f.instantiate_raw(
+            name,
+            token,
+            event_mode,
+            required,
+            env,
+            Some(fmu_e2e::abi3::record),
+        );
         assert!(c.is_null(), "accepted: {needle}");
         let l = log.lock().unwrap();
         assert!(
@@ -157,7 +164,7 @@ fn instantiation_refuses_bad_arguments_with_a_logged_reason() {
             0,
             0,
             env,
-            Some(record_log),
+            Some(fmu_e2e::abi3::record),
         )
     };
     assert!(c.is_null());
@@ -170,12 +177,6 @@ fn instantiation_refuses_bad_arguments_with_a_logged_reason() {
         assert_eq!(f.f::<C0>("fmi3ExitInitializationMode")(c), ERROR);
         f.f::<Free>("fmi3FreeInstance")(c);
     }
-}
-
-/// The recording callback of the harness, under a name of this file.
-unsafe extern "C" fn record_log(env: *mut c_void, st: i32, cat: CStrPtr, msg: CStrPtr) {
-    // SAFETY: the FMU passes valid strings and the environment it was given.
-    unsafe { fmu_e2e::abi3::record(env, st, cat, msg) }
 }
 
 #[test]
