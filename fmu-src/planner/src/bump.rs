@@ -73,6 +73,9 @@ pub struct GevreyBump {
     four_p: f64,
     /// `ln I_e`, `I = exp(g_mid) I_e`.
     ln_ie: f64,
+    /// `2 ln T` and `ln 2p`, the constants of the jet's scale (computed once).
+    two_ln_duration: f64,
+    ln_two_p: f64,
     ie: f64,
     /// Panel starts on `[0, T/2]` (sorted, `panel[0] = 0`) and `int_0^{start} e`.
     starts: Vec<f64>,
@@ -106,6 +109,8 @@ impl GevreyBump {
             p,
             four_p: 4f64.powf(p),
             ln_ie: 0.0,
+            two_ln_duration: 2.0 * duration.ln(),
+            ln_two_p: (2.0 * p).ln(),
             ie: 0.0,
             starts: Vec::new(),
             cumulative: Vec::new(),
@@ -281,9 +286,9 @@ impl GevreyBump {
         // ln psi_0(t)/I, and ln h in log space: finite even where h underflows (t <~ 1e-120 s
         // for s = 1.5, T = 3 s), where g0_abs overflows, or where t/T underflows.
         let ln_scale = self.log_relative(t) - self.ln_ie;
-        let ln_u0 = dist.ln() + t.max(big_t - t).ln() - 2.0 * big_t.ln();
-        let ln_h =
-            dist.ln() - (2.0 * self.p).ln() + self.p * ln_u0 - (1.0 / (self.p * g0_abs)).ln_1p();
+        let ln_dist = dist.ln();
+        let ln_u0 = ln_dist + t.max(big_t - t).ln() - self.two_ln_duration;
+        let ln_h = ln_dist - self.ln_two_p + self.p * ln_u0 - (1.0 / (self.p * g0_abs)).ln_1p();
         if ln_scale + (-(order as f64) * ln_h).max(0.0) < UNDERFLOW_LN {
             // Every coefficient |psi_0^(k)/(k! I)| <= exp(ln_scale - k ln h + ln |e_k|) is below
             // the smallest subnormal: the exact values in f64 are 0.

@@ -160,16 +160,23 @@ impl Jet {
     }
 
     /// `exp(u)`: `e_k = (1/k) sum_{j=1}^k j u_j e_{k-j}`.
+    ///
+    /// Terms with `u_j = 0` are skipped while every `e_i` so far is finite (see
+    /// [`Self::support`]): the result is bitwise that of the full sums.
     pub fn exp(&self) -> Jet {
         let n = self.order;
+        let top = self.support();
         let mut e = Jet::zero_like(n);
         e.c[0] = self.c[0].exp();
+        let mut finite = e.c[0].is_finite();
         for k in 1..=n {
+            let last = if finite { k.min(top) } else { k };
             let mut s = 0.0;
-            for j in 1..=k {
+            for j in 1..=last {
                 s += j as f64 * self.c[j] * e.c[k - j];
             }
             e.c[k] = s / k as f64;
+            finite &= e.c[k].is_finite();
         }
         e
     }
@@ -207,12 +214,17 @@ impl Jet {
         } else {
             a0.powf(p)
         };
+        // Terms with `u_j = 0` skipped while every `b_i` so far is finite ([`Self::support`]).
+        let top = self.support();
+        let mut finite = b.c[0].is_finite();
         for k in 1..=n {
+            let last = if finite { k.min(top) } else { k };
             let mut s = 0.0;
-            for j in 1..=k {
+            for j in 1..=last {
                 s += ((p + 1.0) * j as f64 - k as f64) * self.c[j] * b.c[k - j];
             }
             b.c[k] = s / (k as f64 * a0);
+            finite &= b.c[k].is_finite();
         }
         b
     }
@@ -281,6 +293,20 @@ impl Jet {
         self.sin_cos().1
     }
 
+    /// The index of the last non-zero coefficient (0 when all are zero).
+    ///
+    /// The recurrences use it to skip the terms with a zero factor: such a term is `+-0` when
+    /// the other factor is finite, and a running sum that starts at `+0` is `+0` or non-zero
+    /// after each addition, never `-0`, so adding `+-0` leaves it bitwise unchanged. A skipped
+    /// term whose other factor is not finite would be NaN instead, so each recurrence skips only
+    /// while its factors are finite.
+    pub fn support(&self) -> usize {
+        self.c[..=self.order]
+            .iter()
+            .rposition(|&v| v != 0.0)
+            .unwrap_or(0)
+    }
+
     /// `true` when every coefficient is finite.
     pub fn is_finite(&self) -> bool {
         self.coeffs().iter().all(|v| v.is_finite())
@@ -325,12 +351,25 @@ impl Neg for Jet {
 impl Mul for Jet {
     type Output = Jet;
     /// Cauchy product `(uv)_k = sum_{j=0}^k u_j v_{k-j}`.
+    ///
+    /// When both factors are finite, the terms with `u_j = 0` (`j` above `u`'s
+    /// [`Self::support`]) or `v_{k-j} = 0` are skipped: the product of a constant and a jet costs
+    /// `O(n)`, and the result is bitwise that of the full sums.
     fn mul(self, rhs: Jet) -> Jet {
         let n = self.order.min(rhs.order);
         let mut r = Jet::zero_like(n);
+        let finite = self.c[..=n]
+            .iter()
+            .chain(&rhs.c[..=n])
+            .all(|v| v.is_finite());
+        let (top_u, top_v) = if finite {
+            (self.support().min(n), rhs.support().min(n))
+        } else {
+            (n, n)
+        };
         for k in 0..=n {
             let mut s = 0.0;
-            for j in 0..=k {
+            for j in k.saturating_sub(top_v)..=k.min(top_u) {
                 s += self.c[j] * rhs.c[k - j];
             }
             r.c[k] = s;
@@ -410,6 +449,114 @@ mod tests {
         u.derivatives_into(&mut d);
         assert_eq!(d, [8.0, 12.0, 12.0, 6.0, 0.0, 0.0]);
         assert_eq!(u.derivative(3), 6.0);
+    }
+
+    /// The recurrences without the skipped terms of [`Jet::support`]: the definitions.
+    fn full_mul(u: &Jet, v: &Jet) -> Jet {
+        let n = u.order.min(v.order);
+        let mut r = Jet::zero_like(n);
+        for k in 0..=n {
+            let mut s = 0.0;
+            for j in 0..=k {
+                s += u.c[j] * v.c[k - j];
+            }
+            r.c[k] = s;
+        }
+        r
+    }
+
+    fn full_exp(u: &Jet) -> Jet {
+        let n = u.order;
+        let mut e = Jet::zero_like(n);
+        e.c[0] = u.c[0].exp();
+        for k in 1..=n {
+            let mut s = 0.0;
+            for j in 1..=k {
+                s += j as f64 * u.c[j] * e.c[k - j];
+            }
+            e.c[k] = s / k as f64;
+        }
+        e
+    }
+
+    fn full_powf(u: &Jet, p: f64) -> Jet {
+        let n = u.order;
+        let a0 = u.c[0];
+        let mut b = Jet::zero_like(n);
+        b.c[0] = if p.fract() == 0.0 {
+            a0.powi(p as i32)
+        } else {
+            a0.powf(p)
+        };
+        for k in 1..=n {
+            let mut s = 0.0;
+            for j in 1..=k {
+                s += ((p + 1.0) * j as f64 - k as f64) * u.c[j] * b.c[k - j];
+            }
+            b.c[k] = s / (k as f64 * a0);
+        }
+        b
+    }
+
+    fn bits(j: &Jet) -> Vec<u64> {
+        j.coeffs().iter().map(|v| v.to_bits()).collect()
+    }
+
+    /// Jets with every sparsity pattern the planner makes (constants, the variable, the
+    /// three-term base of the bump, full jets) and random zeros of both signs, huge values that
+    /// overflow, and occasional infinities and NaNs.
+    fn jets(count: usize) -> Vec<Jet> {
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            state >> 11
+        };
+        (0..count)
+            .map(|i| {
+                let order = 1 + (next() % 30) as usize;
+                let top = match i % 5 {
+                    0 => 0,
+                    1 => 1.min(order),
+                    2 => 2.min(order),
+                    _ => (next() as usize) % (order + 1),
+                };
+                let mut j = Jet::zero_like(order);
+                for k in 0..=top {
+                    let r = next();
+                    j.c[k] = match r % 23 {
+                        0 => 0.0,
+                        1 => -0.0,
+                        2 if i % 7 == 0 => f64::INFINITY,
+                        3 if i % 11 == 0 => f64::NAN,
+                        4 => 1e200,
+                        5 => 1e-310,
+                        _ => ((r >> 8) as f64 / (1u64 << 45) as f64 - 0.5) * 4.0,
+                    };
+                }
+                j
+            })
+            .collect()
+    }
+
+    #[test]
+    fn skipping_zero_terms_is_bitwise_the_full_recurrence() {
+        let js = jets(600);
+        for (i, u) in js.iter().enumerate() {
+            let v = &js[(i * 7 + 3) % js.len()];
+            assert_eq!(bits(&(*u * *v)), bits(&full_mul(u, v)), "{u:?} * {v:?}");
+            assert_eq!(bits(&u.exp()), bits(&full_exp(u)), "exp {u:?}");
+            let mut positive = *u;
+            positive.c[0] = positive.c[0].abs() + 0.25;
+            for p in [-2.0, -0.5, 1.5, -2.5] {
+                assert_eq!(
+                    bits(&positive.powf(p)),
+                    bits(&full_powf(&positive, p)),
+                    "{positive:?}^{p}"
+                );
+            }
+        }
     }
 
     #[test]
