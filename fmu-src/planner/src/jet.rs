@@ -168,12 +168,17 @@ impl Jet {
         let top = self.support();
         let mut e = Jet::zero_like(n);
         e.c[0] = self.c[0].exp();
+        // `j u_j`, the first product of each term, formed once.
+        let mut ju = [0.0; CAPACITY];
+        for (j, v) in ju.iter_mut().enumerate().take(n + 1).skip(1) {
+            *v = j as f64 * self.c[j];
+        }
         let mut finite = e.c[0].is_finite();
         for k in 1..=n {
             let last = if finite { k.min(top) } else { k };
             let mut s = 0.0;
-            for j in 1..=last {
-                s += j as f64 * self.c[j] * e.c[k - j];
+            for (a, b) in ju[1..=last].iter().zip(e.c[k - last..k].iter().rev()) {
+                s += a * b;
             }
             e.c[k] = s / k as f64;
             finite &= e.c[k].is_finite();
@@ -367,6 +372,21 @@ impl Mul for Jet {
         } else {
             (n, n)
         };
+        // One factor a constant: one term at most, `0 + u_j v_{k-j}` as the sum forms it.
+        if top_u == 0 {
+            let u0 = self.c[0];
+            for (x, v) in r.c[..=top_v].iter_mut().zip(&rhs.c[..=top_v]) {
+                *x = 0.0 + u0 * v;
+            }
+            return r;
+        }
+        if top_v == 0 {
+            let v0 = rhs.c[0];
+            for (x, u) in r.c[..=top_u].iter_mut().zip(&self.c[..=top_u]) {
+                *x = 0.0 + u * v0;
+            }
+            return r;
+        }
         for k in 0..=n {
             let mut s = 0.0;
             for j in k.saturating_sub(top_v)..=k.min(top_u) {
