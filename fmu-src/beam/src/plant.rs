@@ -28,6 +28,9 @@ impl Basis {
     }
 }
 
+/// Quadrature points [`Plant::norms`] takes at once.
+const NORM_BLOCK: usize = 8;
+
 /// Residual norms of the deflection over `(0, L)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Norms {
@@ -352,23 +355,69 @@ impl Plant {
     /// `||w||_H2` and `||w_t||_L2` over `(0, L)` of the full deflection `w = f + r`,
     /// by the discretization's own quadrature (Gauss per element for `fem`,
     /// trapezoid with difference quotients for `fd`).
+    ///
+    /// The quadrature points are taken [`NORM_BLOCK`] at a time with the mode loop outside, so
+    /// the per-point sums over the modes vectorize; each point's sums still add the modes in
+    /// order and the points are added in order, so the result does not depend on the block.
     pub fn norms(&self, state: &ModalState, cart: &Cart) -> Norms {
         let (mut h2, mut l2) = (0.0, 0.0);
         let a = cart.acceleration;
-        for q in 0..self.quad_x.len() {
-            let d = self.q_d[q];
-            let (mut r, mut rx, mut rxx) = (-d[0] * a, -d[1] * a, -d[2] * a);
-            let mut rt = -d[0] * cart.jerk;
-            for n in 0..self.modes() {
-                r += self.q_phi[(q, n)] * state.eta[n];
-                rx += self.q_phi_x[(q, n)] * state.eta[n];
-                rxx += self.q_phi_xx[(q, n)] * state.eta[n];
-                rt += self.q_phi[(q, n)] * state.eta_dot[n];
+        let nq = self.quad_x.len();
+        let modes = self.modes();
+        let (eta, eta_dot) = (&state.eta[..modes], &state.eta_dot[..modes]);
+        let mut start = 0;
+        while start < nq {
+            let len = NORM_BLOCK.min(nq - start);
+            let mut r = [0.0; NORM_BLOCK];
+            let mut rx = [0.0; NORM_BLOCK];
+            let mut rxx = [0.0; NORM_BLOCK];
+            let mut rt = [0.0; NORM_BLOCK];
+            for i in 0..len {
+                let d = self.q_d[start + i];
+                (r[i], rx[i], rxx[i]) = (-d[0] * a, -d[1] * a, -d[2] * a);
+                rt[i] = -d[0] * cart.jerk;
             }
-            let w = cart.position + r;
-            let wt = cart.velocity + rt;
-            h2 += self.quad_weight[q] * (w * w + rx * rx + rxx * rxx);
-            l2 += self.quad_weight[q] * wt * wt;
+            // Column-major `nq x modes`: column `n` is contiguous.
+            let (phi, phi_x, phi_xx) = (
+                self.q_phi.as_slice(),
+                self.q_phi_x.as_slice(),
+                self.q_phi_xx.as_slice(),
+            );
+            if len == NORM_BLOCK {
+                for n in 0..modes {
+                    let at = n * nq + start;
+                    let block = |m: &[f64]| -> [f64; NORM_BLOCK] {
+                        m[at..at + NORM_BLOCK].try_into().expect("a full block")
+                    };
+                    let (p, px, pxx) = (block(phi), block(phi_x), block(phi_xx));
+                    let (e, ed) = (eta[n], eta_dot[n]);
+                    for i in 0..NORM_BLOCK {
+                        r[i] += p[i] * e;
+                        rx[i] += px[i] * e;
+                        rxx[i] += pxx[i] * e;
+                        rt[i] += p[i] * ed;
+                    }
+                }
+            } else {
+                for n in 0..modes {
+                    let at = n * nq + start;
+                    let (e, ed) = (eta[n], eta_dot[n]);
+                    for i in 0..len {
+                        r[i] += phi[at + i] * e;
+                        rx[i] += phi_x[at + i] * e;
+                        rxx[i] += phi_xx[at + i] * e;
+                        rt[i] += phi[at + i] * ed;
+                    }
+                }
+            }
+            for i in 0..len {
+                let wq = self.quad_weight[start + i];
+                let w = cart.position + r[i];
+                let wt = cart.velocity + rt[i];
+                h2 += wq * (w * w + rx[i] * rx[i] + rxx[i] * rxx[i]);
+                l2 += wq * wt * wt;
+            }
+            start += len;
         }
         Norms {
             w_h2: h2.sqrt(),
