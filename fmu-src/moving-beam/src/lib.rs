@@ -87,7 +87,7 @@ impl MovingBeam {
     /// The `n`-th time derivative of the planned input `f` (0 above `f^(5)`).
     fn ff_derivative(&self, n: usize) -> Result<f64, ModelError> {
         let sim = self.initialized()?;
-        Ok(sim.ff.get(n).copied().unwrap_or(0.0))
+        Ok(sim.ff().get(n).copied().unwrap_or(0.0))
     }
 
     /// The `n`-th time derivative of the applied cart position: the plan's, or the input
@@ -180,6 +180,7 @@ impl Model for MovingBeam {
             .as_mut()
             .ok_or_else(|| ModelError::not_initialized(t, h))?;
         let taken = commands::taken(&sim.chain);
+        sim.settle_before_step(t, h, command);
         sim.commands_at(t, command, notes);
         sim.step(t, h, &self.cart, notes)?;
         commands::warn_combined_limits(&sim.chain, sim.limits(), taken, notes);

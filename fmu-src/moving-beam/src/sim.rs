@@ -9,7 +9,7 @@ use crate::motion::{self, Motion};
 use crate::variables::{Params, MAX_DOFS, OMEGAS, PAPER_FD_STEP, PLANNER_OMEGAS, SHAPE_INTERVALS};
 use crate::Kinematics;
 use beam::{
-    BeamError, BeamProperties, Cart, Discretization, ModalState, Plant, PlantConfig, Sensor,
+    BeamError, BeamProperties, Cart, Discretization, ModalState, Norms, Plant, PlantConfig, Sensor,
     Stepper, CART_DERIVATIVES,
 };
 use fmu_core::instance::TIME_TOL;
@@ -19,6 +19,7 @@ use planner::{
     BeamProfile, ChainState, DriveLimits, Expr, Horizon, LimitReport, Move, MoveChain, MoveStatus,
     PlannerConfig, Timing,
 };
+use std::cell::Cell;
 use std::sync::Arc;
 
 /// Work one step may do over a moving plan, in units of [`substep_work`]: 3 to 5 ms on the
@@ -43,6 +44,32 @@ fn step_work(n_terms: usize) -> usize {
 /// Derivatives of the planned input kept per time: `f, f', ..., f^(5)` (what the plant's smooth
 /// step takes).
 pub const FF_DERIVATIVES: usize = CART_DERIVATIVES;
+
+/// The planned motion at one time: `f, f', ..., f^(5)` (m, m/s, ...; `f^(5)` is 0 where it
+/// came from the smooth step's callback, it is not an output) and the planned tip position (m)
+/// and rotation (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Planned {
+    /// `f, f', ..., f^(5)`.
+    pub ff: [f64; FF_DERIVATIVES],
+    /// Planned tip position and rotation.
+    pub tip: [f64; 2],
+}
+
+/// Values computed from the state when first read and kept until the state changes. A getter
+/// takes `&self`, hence the cells; a clone (an FMU state) carries them with the state they
+/// belong to.
+#[derive(Debug, Clone, Default)]
+struct Lazy {
+    /// The planned motion at the current time (`None`: not evaluated since the step).
+    plan: Cell<Option<Planned>>,
+    /// [`Planned`] of the last constant flat output evaluated, by the bits of its value: at
+    /// rest every step's plan is this one.
+    quiet: Cell<Option<(u64, Planned)>>,
+    /// The residual norms with the state generation and the bits of the cart motion they were
+    /// computed for.
+    norms: Cell<Option<(u64, [u64; 5], Norms)>>,
+}
 
 /// Planner, plant and state of an initialized instance.
 #[derive(Debug, Clone)]
@@ -71,10 +98,9 @@ pub struct Sim {
     /// The `shape.*` sensors at `x = i L / 10`.
     pub shape: Vec<Sensor>,
     drives_cart: bool,
-    /// `f, f', ...` of the planned input at the current time.
-    pub ff: [f64; FF_DERIVATIVES],
-    /// Planned tip position and rotation at the current time.
-    pub ff_tip: [f64; 2],
+    /// Counts the changes of `state` (a key of the cached norms).
+    generation: u64,
+    lazy: Lazy,
     /// Natural frequencies `beam.omega1..`, rad/s.
     pub omegas: [f64; OMEGAS],
     /// The first natural frequencies of the beam the planner plans for, rad/s: `omegas` unless
@@ -392,6 +418,7 @@ impl Sim {
             ff[1],
         );
         let stepper = Stepper::new(&plant);
+        let planned = Planned { ff, tip: ff_tip };
         let next = state.clone();
         let mut sim = Sim {
             next,
@@ -407,13 +434,14 @@ impl Sim {
             probe,
             shape,
             drives_cart: p.drives_cart,
-            ff,
-            ff_tip,
+            generation: 0,
+            lazy: Lazy::default(),
             omegas,
             planner_omegas,
         };
         // Entries at the start time start there (the chain adds nothing at its own start:
         // the initial state is the planner's).
+        sim.lazy.plan.set(Some(planned));
         sim.schedule_until(start_time)
             .map_err(|e| ModelError::parameter(commands::SCHEDULE, e))?;
         Ok(sim)
@@ -485,9 +513,86 @@ impl Sim {
         (self.chain.state(), self.next_entry)
     }
 
-    /// The planned input's derivatives and tip values at `t`.
-    fn update_plan(&mut self, t: f64) {
-        self.ff_tip = self.chain.input_derivatives_and_tip(t, &mut self.ff).1;
+    /// The planned motion at the current time, evaluated when first asked for after a step
+    /// (at rest, from the cached evaluation of the same constant flat output).
+    pub fn planned(&self) -> Planned {
+        if let Some(p) = self.lazy.plan.get() {
+            return p;
+        }
+        let t = self.state.time;
+        let mut ff = [0.0; FF_DERIVATIVES];
+        let p = match self.chain.constant_flat_output(t) {
+            Some(y) => match self.lazy.quiet.get() {
+                Some((bits, p)) if bits == y.to_bits() => p,
+                _ => {
+                    let tip = self.chain.outputs_of_constant(y, &mut ff).1;
+                    let p = Planned { ff, tip };
+                    self.lazy.quiet.set(Some((y.to_bits(), p)));
+                    p
+                }
+            },
+            None => {
+                let tip = self.chain.input_derivatives_and_tip(t, &mut ff).1;
+                Planned { ff, tip }
+            }
+        };
+        self.lazy.plan.set(Some(p));
+        p
+    }
+
+    /// `f, f', ..., f^(5)` of the planned input at the current time.
+    pub fn ff(&self) -> [f64; FF_DERIVATIVES] {
+        self.planned().ff
+    }
+
+    /// Planned tip position (m) and rotation (rad) at the current time.
+    pub fn ff_tip(&self) -> [f64; 2] {
+        self.planned().tip
+    }
+
+    /// `||w||_H2` and `||w_t||_L2` of the current state under the cart motion `cart`
+    /// ([`Plant::norms`], computed once per state and cart motion).
+    pub fn norms(&self, cart: &Cart) -> Norms {
+        let key = [
+            cart.position,
+            cart.velocity,
+            cart.acceleration,
+            cart.jerk,
+            cart.snap,
+        ]
+        .map(f64::to_bits);
+        if let Some((generation, k, n)) = self.lazy.norms.get() {
+            if generation == self.generation && k == key {
+                return n;
+            }
+        }
+        let n = self.plant.norms(&self.state, cart);
+        self.lazy.norms.set(Some((self.generation, key, n)));
+        n
+    }
+
+    /// The state changed: the values computed from the old one are dropped (the plan is
+    /// evaluated anew when read).
+    fn state_changed(&mut self) {
+        self.generation = self.generation.wrapping_add(1);
+        self.lazy.plan.set(None);
+    }
+
+    /// Evaluate the plan at the current time now if the commands at `t` (s; `command` a new
+    /// `cmd.position`) or the schedule entries up to `t + h` would change the chain before the
+    /// step: the outputs at `t` belong to the chain as it was at the end of the last step (a
+    /// fold, for one, regroups the same sum), and a discarded step leaves them readable.
+    pub fn settle_before_step(&self, t: f64, h: f64, command: Option<f64>) {
+        if self.lazy.plan.get().is_some() {
+            return;
+        }
+        let entry_due = self
+            .schedule
+            .get(self.next_entry)
+            .is_some_and(|e| e.time <= t + h);
+        if command.is_some() || entry_due || self.chain.would_fold(t) {
+            self.planned();
+        }
     }
 
     /// Replace the modal state and the commands (FMU state restore) after checking they fit:
@@ -542,7 +647,7 @@ impl Sim {
             )));
         }
         self.state = state;
-        self.update_plan(time);
+        self.state_changed();
         Ok(())
     }
 
@@ -589,11 +694,12 @@ impl Sim {
         }
         self.next.copy_from(&self.state);
         self.next.time = t;
-        if self.drives_cart {
-            self.step_planned(t, h)?;
+        let tip = if self.drives_cart {
+            self.step_planned(t, h)?
         } else {
             self.step_inputs(t, h, inputs).map_err(fail)?;
-        }
+            None
+        };
         if !self.next.is_finite() {
             self.stepper.forget_acceleration();
             return Err(discard(
@@ -604,20 +710,23 @@ impl Sim {
         }
         std::mem::swap(&mut self.state, &mut self.next);
         self.state.time = end;
-        match self.stepper.cart_at(end) {
-            // The smooth step's last callback was at `end` (bitwise): reuse its cart motion and
-            // tip values (f^(5) is not an output).
-            Some(c) if self.drives_cart => {
-                self.ff = [c.position, c.velocity, c.acceleration, c.jerk, c.snap, 0.0];
+        self.state_changed();
+        match (self.stepper.cart_at(end), tip) {
+            // The smooth step's last callback was at `end` (bitwise): its cart motion and tip
+            // values are the plan's there (f^(5) is not an output).
+            (Some(c), Some(tip)) if self.drives_cart => {
+                let ff = [c.position, c.velocity, c.acceleration, c.jerk, c.snap, 0.0];
+                self.lazy.plan.set(Some(Planned { ff, tip }));
             }
-            _ => self.update_plan(end),
+            _ => {}
         }
         Ok(())
     }
 
     /// The step of `h` from `t` with the cart following the planned motion: closed form where
-    /// it is at rest, exact smooth sub-steps elsewhere, within the work bound.
-    fn step_planned(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
+    /// it is at rest, exact smooth sub-steps elsewhere, within the work bound. The planned tip
+    /// values of the last callback of the smooth steps, if there was one.
+    fn step_planned(&mut self, t: f64, h: f64) -> Result<Option<[f64; 2]>, ModelError> {
         let end = t + h;
         let (fail, discard) = step_errors(t, h);
         let chain = &self.chain;
@@ -641,10 +750,10 @@ impl Sim {
                  these modes, planner.N and moves; take shorter communication steps"
             )));
         }
-        let mut tip = self.ff_tip;
+        let mut tip = None;
         let mut accel = |tau: f64, out: &mut [f64]| {
-            // The last call is at the step end: its tip values are the outputs'.
-            tip = chain.input_derivatives_and_tip(tau, out).1;
+            // When the last call is at the step end its tip values are the outputs'.
+            tip = Some(chain.input_derivatives_and_tip(tau, out).1);
         };
         for (a, b, quiet) in chain.segments(t, end) {
             let (stepper, state) = (&mut self.stepper, &mut self.next);
@@ -655,8 +764,7 @@ impl Sim {
             }
             .map_err(fail)?;
         }
-        self.ff_tip = tip;
-        Ok(())
+        Ok(tip)
     }
 
     /// The step of `h` from `t` with the cart following the inputs' polynomial.
@@ -686,7 +794,8 @@ impl Sim {
     /// The cart motion applied to the beam at the current time.
     pub fn cart(&self, inputs: &Kinematics) -> Cart {
         if self.drives_cart {
-            Cart::from([self.ff[0], self.ff[1], self.ff[2], self.ff[3], self.ff[4]])
+            let ff = self.ff();
+            Cart::from([ff[0], ff[1], ff[2], ff[3], ff[4]])
         } else {
             Cart::from(*inputs.coefficients())
         }

@@ -267,20 +267,20 @@ fmu_core::variable_table! {
             => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|_, c| c.acceleration))
                 .derivatives(|m: &MovingBeam, k| m.drive_derivative(2 + k as usize))),
         output("ff.position", 103, "Planned feedforward f^N", Some("m"), NONE)
-            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff[0]))
+            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff()[0]))
                 .derivatives(|m: &MovingBeam, k| m.ff_derivative(k as usize))),
         output("ff.velocity", 104, "Planned feedforward velocity", Some("m/s"), NONE)
-            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff[1]))
+            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff()[1]))
                 .derivatives(|m: &MovingBeam, k| m.ff_derivative(1 + k as usize))),
         output("ff.acceleration", 105, "Planned feedforward acceleration", Some("m/s2"), NONE)
-            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff[2]))
+            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff()[2]))
                 .derivatives(|m: &MovingBeam, k| m.ff_derivative(2 + k as usize))),
         output("ff.jerk", 139, "Planned feedforward jerk", Some("m/s3"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff[3])),
+            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff()[3])),
         output("ff.tipPosition", 106, "Planned tip position w(0, t)", Some("m"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff_tip[0])),
+            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff_tip()[0])),
         output("ff.tipRotation", 107, "Planned tip rotation w_x(0, t)", Some("rad"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff_tip[1])),
+            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff_tip()[1])),
         output("tip.position", 108, "Simulated tip position w(0, t)", Some("m"), POS_ACC)
             => Access::real(|m: &MovingBeam| m.computed(|s, c| s.plant.tip_position(&s.state, c))),
         output("tip.velocity", 109, "Simulated tip velocity w_t(0, t)", Some("m/s"), VEL_ACC)
@@ -296,9 +296,9 @@ fmu_core::variable_table! {
         output("probe.w", 114, "Displacement w(probe.x, t)", Some("m"), POS_ACC)
             => Access::real(|m: &MovingBeam| m.computed(|s, c| s.probe.w(&s.state, c))),
         output("beam.normH2", 115, "H2(0, L) norm of w(., t): sqrt(int w^2 + w_x^2 + w_xx^2 dx) in SI units (the paper's residual measure)", None, ALL)
-            => Access::real(|m: &MovingBeam| m.computed(|s, c| s.plant.norms(&s.state, c).w_h2)),
+            => Access::real(|m: &MovingBeam| m.computed(|s, c| s.norms(c).w_h2)),
         output("beam.velocityNormL2", 116, "L2(0, L) norm of w_t(., t): sqrt(int w_t^2 dx) in SI units (the paper's residual measure)", None, ALL)
-            => Access::real(|m: &MovingBeam| m.computed(|s, c| s.plant.norms(&s.state, c).wt_l2)),
+            => Access::real(|m: &MovingBeam| m.computed(|s, c| s.norms(c).wt_l2)),
         output("shape.w0", 117, "w at x = 0 (tip)", Some("m"), POS_ACC) => Access::real(|m: &MovingBeam| m.shape_w(0)),
         output("shape.w1", 118, "w at x = L/10", Some("m"), POS_ACC) => Access::real(|m: &MovingBeam| m.shape_w(1)),
         output("shape.w2", 119, "w at x = 2L/10", Some("m"), POS_ACC) => Access::real(|m: &MovingBeam| m.shape_w(2)),

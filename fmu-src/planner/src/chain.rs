@@ -430,6 +430,15 @@ impl MoveChain {
         }
     }
 
+    /// Whether [`Self::fold`] at `t` (s) would fold a step.
+    pub fn would_fold(&self, t: f64) -> bool {
+        let big_t = self.move_duration();
+        self.state
+            .steps
+            .first()
+            .is_some_and(|s| t - s.start >= big_t)
+    }
+
     /// The jet of the flat output at `t` (the planner's plus every step's).
     pub fn flat_output_jet(&self, t: f64, order: usize) -> Jet {
         let mut y = self.planner.flat_output_jet(t, order);
@@ -464,6 +473,42 @@ impl MoveChain {
         }
         let y = self.flat_output_jet(t, self.planner.output_jet_order(out.len()));
         self.planner.outputs_from_flat_jet(&y, out)
+    }
+
+    /// The flat output at `t` (m) when its jet there is a constant, every derivative exactly
+    /// zero: before the planner's move with a constant `y0`, after it with a constant `yT`, and
+    /// within no step of a command (`None` otherwise, and for a shaped input). The value is
+    /// computed by the same additions, in the same order, as [`Self::flat_output_jet`]'s
+    /// value, so [`Self::outputs_of_constant`] of it is bitwise
+    /// [`Self::input_derivatives_and_tip`] at `t`.
+    pub fn constant_flat_output(&self, t: f64) -> Option<f64> {
+        if self.shaper.is_some() {
+            return None;
+        }
+        let mut y = self.planner.constant_flat_output(t)?;
+        if self.is_plain() {
+            return Some(y);
+        }
+        y += self.state.folded;
+        let big_t = self.step_duration();
+        for s in &self.state.steps {
+            let tau = t - s.start;
+            if tau <= 0.0 {
+                break;
+            }
+            if tau < big_t {
+                return None;
+            }
+            y += s.amplitude;
+        }
+        Some(y)
+    }
+
+    /// [`Self::input_derivatives_and_tip`] where the flat output is the constant `y` (m; see
+    /// [`Self::constant_flat_output`]). No allocation.
+    pub fn outputs_of_constant(&self, y: f64, out: &mut [f64]) -> (usize, [f64; 2]) {
+        let jet = Jet::constant(y, self.planner.output_jet_order(out.len()));
+        self.planner.outputs_from_flat_jet(&jet, out)
     }
 
     /// `sum_i A_i y^(k)(t - t_i)` into `out` (`k < out.len() <= MAX_DERIVATIVES`), and the rigid

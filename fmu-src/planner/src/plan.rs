@@ -486,6 +486,20 @@ impl Planner {
         y0 * psi + yt * one_minus
     }
 
+    /// The flat output at `t` (m) where [`Self::flat_output_jet`] is a constant jet: `y0`'s
+    /// value up to `t0` when `y0` is a constant, `yT`'s from `t0 + T` when `yT` is (`None`
+    /// elsewhere).
+    pub fn constant_flat_output(&self, t: f64) -> Option<f64> {
+        let tau = t - self.config.t0;
+        if tau <= 0.0 {
+            self.config.y0.as_constant()
+        } else if tau >= self.config.duration {
+            self.config.yt.as_constant()
+        } else {
+            None
+        }
+    }
+
     #[inline]
     fn d(&self, y: &Jet, k: usize) -> f64 {
         y.coeff(k) * self.factorial[k]
