@@ -454,3 +454,49 @@ fn the_amplitude_bound_skips_the_search_only_where_the_search_finds_nothing() {
     assert!(flagged > 0 && flagged < checks);
     assert!(skipped > 0);
 }
+
+/// Where the chain says the flat output is a constant, the outputs of that constant are
+/// bitwise its evaluation there (before, between and after moves, with commands folded and
+/// not), and the plan is at rest there.
+#[test]
+fn constant_flat_output_gives_the_evaluation_bitwise() {
+    let bits = |(f, tip): ([f64; DERIVATIVES], [f64; 2])| {
+        f.iter()
+            .chain(&tip)
+            .map(|v| v.to_bits())
+            .collect::<Vec<u64>>()
+    };
+    for (y0, yt) in [("0.3", "0"), ("-0.7", "0.2"), ("0", "-0"), ("1 + t", "0")] {
+        let mut c = chain(y0, yt, 1.0);
+        let mut quiet = 0;
+        for i in 0..2000 {
+            let t = i as f64 * 0.01;
+            if i == 500 {
+                c.command(t, 0.45).unwrap();
+            }
+            if i == 900 {
+                c.command(t, -0.05).unwrap();
+                c.command(9.5, 0.3).unwrap();
+            }
+            if i % 97 == 0 {
+                c.fold(t);
+            }
+            let Some(y) = c.constant_flat_output(t) else {
+                continue;
+            };
+            let evaluated = derivatives(&c, t);
+            assert!(
+                evaluated.0[1..].iter().all(|&v| v == 0.0),
+                "at rest at t = {t}"
+            );
+            let mut f = [0.0; DERIVATIVES];
+            let (valid, tip) = c.outputs_of_constant(y, &mut f);
+            assert_eq!(valid, DERIVATIVES);
+            assert_eq!(bits((f, tip)), bits(evaluated), "{y0} -> {yt} at t = {t}");
+            quiet += 1;
+        }
+        // Rest before t0 = 1 s (constant y0), between the moves and after the last one.
+        let expected = if y0 == "1 + t" { 700 } else { 800 };
+        assert!(quiet >= expected, "{y0} -> {yt}: {quiet} points at rest");
+    }
+}
