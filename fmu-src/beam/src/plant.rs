@@ -29,7 +29,7 @@ impl Basis {
 }
 
 /// Quadrature points [`Plant::norms`] takes at once.
-const NORM_BLOCK: usize = 8;
+const NORM_BLOCK: usize = 4;
 
 /// Residual norms of the deflection over `(0, L)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,10 +66,12 @@ pub struct Plant {
     quad_x: Vec<f64>,
     quad_weight: Vec<f64>,
     quad_rho: Vec<f64>,
-    /// Mode values at the quadrature points, `nq x modes`, and their derivatives.
+    /// Mode values at the quadrature points, `nq x modes`.
     q_phi: DMatrix<f64>,
-    q_phi_x: DMatrix<f64>,
-    q_phi_xx: DMatrix<f64>,
+    /// `[phi_n, phi_n', phi_n'']` at the quadrature points of block `b` of [`NORM_BLOCK`]
+    /// points (0 past the last point), for mode `n` at `b * modes + n`: the layout
+    /// [`Plant::norms`] reads in order.
+    norm_blocks: Vec<[[f64; NORM_BLOCK]; 3]>,
     q_d: Vec<[f64; 3]>,
     tip: Sensor,
 }
@@ -176,6 +178,19 @@ impl Plant {
         let q_phi = &disc.quad_value * &shapes;
         let q_phi_x = &disc.quad_dx * &shapes;
         let q_phi_xx = &disc.quad_dxx * &shapes;
+        let nq = disc.quad_x.len();
+        let mut norm_blocks = Vec::with_capacity(nq.div_ceil(NORM_BLOCK) * config.modes);
+        for start in (0..nq).step_by(NORM_BLOCK) {
+            for n in 0..config.modes {
+                let mut row = [[0.0; NORM_BLOCK]; 3];
+                for (i, q) in (start..nq.min(start + NORM_BLOCK)).enumerate() {
+                    row[0][i] = q_phi[(q, n)];
+                    row[1][i] = q_phi_x[(q, n)];
+                    row[2][i] = q_phi_xx[(q, n)];
+                }
+                norm_blocks.push(row);
+            }
+        }
         let dv = &disc.quad_value * &static_dof;
         let dx = &disc.quad_dx * &static_dof;
         let dxx = &disc.quad_dxx * &static_dof;
@@ -218,8 +233,7 @@ impl Plant {
             quad_weight: disc.quad_weight,
             quad_rho: disc.quad_rho,
             q_phi,
-            q_phi_x,
-            q_phi_xx,
+            norm_blocks,
             q_d,
             tip,
         })
@@ -358,15 +372,16 @@ impl Plant {
     ///
     /// The quadrature points are taken [`NORM_BLOCK`] at a time with the mode loop outside, so
     /// the per-point sums over the modes vectorize; each point's sums still add the modes in
-    /// order and the points are added in order, so the result does not depend on the block.
+    /// order and the points are added in order, so the result does not depend on the block
+    /// (the lanes past the last point are computed and not used).
     pub fn norms(&self, state: &ModalState, cart: &Cart) -> Norms {
         let (mut h2, mut l2) = (0.0, 0.0);
         let a = cart.acceleration;
         let nq = self.quad_x.len();
         let modes = self.modes();
         let (eta, eta_dot) = (&state.eta[..modes], &state.eta_dot[..modes]);
-        let mut start = 0;
-        while start < nq {
+        for (b, rows) in self.norm_blocks.chunks_exact(modes).enumerate() {
+            let start = b * NORM_BLOCK;
             let len = NORM_BLOCK.min(nq - start);
             let mut r = [0.0; NORM_BLOCK];
             let mut rx = [0.0; NORM_BLOCK];
@@ -377,37 +392,12 @@ impl Plant {
                 (r[i], rx[i], rxx[i]) = (-d[0] * a, -d[1] * a, -d[2] * a);
                 rt[i] = -d[0] * cart.jerk;
             }
-            // Column-major `nq x modes`: column `n` is contiguous.
-            let (phi, phi_x, phi_xx) = (
-                self.q_phi.as_slice(),
-                self.q_phi_x.as_slice(),
-                self.q_phi_xx.as_slice(),
-            );
-            if len == NORM_BLOCK {
-                for n in 0..modes {
-                    let at = n * nq + start;
-                    let block = |m: &[f64]| -> [f64; NORM_BLOCK] {
-                        m[at..at + NORM_BLOCK].try_into().expect("a full block")
-                    };
-                    let (p, px, pxx) = (block(phi), block(phi_x), block(phi_xx));
-                    let (e, ed) = (eta[n], eta_dot[n]);
-                    for i in 0..NORM_BLOCK {
-                        r[i] += p[i] * e;
-                        rx[i] += px[i] * e;
-                        rxx[i] += pxx[i] * e;
-                        rt[i] += p[i] * ed;
-                    }
-                }
-            } else {
-                for n in 0..modes {
-                    let at = n * nq + start;
-                    let (e, ed) = (eta[n], eta_dot[n]);
-                    for i in 0..len {
-                        r[i] += phi[at + i] * e;
-                        rx[i] += phi_x[at + i] * e;
-                        rxx[i] += phi_xx[at + i] * e;
-                        rt[i] += phi[at + i] * ed;
-                    }
+            for (row, (&e, &ed)) in rows.iter().zip(eta.iter().zip(eta_dot)) {
+                for i in 0..NORM_BLOCK {
+                    r[i] += row[0][i] * e;
+                    rx[i] += row[1][i] * e;
+                    rxx[i] += row[2][i] * e;
+                    rt[i] += row[0][i] * ed;
                 }
             }
             for i in 0..len {
@@ -417,7 +407,6 @@ impl Plant {
                 h2 += wq * (w * w + rx[i] * rx[i] + rxx[i] * rxx[i]);
                 l2 += wq * wt * wt;
             }
-            start += len;
         }
         Norms {
             w_h2: h2.sqrt(),
