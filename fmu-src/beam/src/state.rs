@@ -43,7 +43,9 @@ impl ModalState {
 
     /// True when the time and every modal coordinate and velocity are finite.
     pub fn is_finite(&self) -> bool {
-        self.time.is_finite() && self.eta.iter().chain(&self.eta_dot).all(|x| x.is_finite())
+        // Without an early exit, so it vectorizes: the state is finite on every step that counts.
+        let all = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
+        self.time.is_finite() & all(&self.eta) & all(&self.eta_dot)
     }
 
     /// Size in bytes of a serialized state of `modes` modes.

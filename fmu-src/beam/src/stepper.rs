@@ -360,11 +360,22 @@ impl Plant {
         let slot = stepper.slot(self, h)?;
         let p = &stepper.slots[slot];
         let undamped = self.damping() == 0.0;
-        for n in 0..self.modes() {
-            let (e, v) = homogeneous(undamped, &p.hom[n], state.eta[n], state.eta_dot[n]);
-            let c = &p.lin[n];
-            state.eta[n] = e + forced(c[0], a0) + forced(c[1], a1);
-            state.eta_dot[n] = v + forced(c[2], a0) + forced(c[3], a1);
+        let modes = self.modes();
+        let (eta, eta_dot) = (&mut state.eta[..modes], &mut state.eta_dot[..modes]);
+        if a0 == 0.0 && a1 == 0.0 {
+            // The free motion (the cart at rest): `forced` is 0 for both terms.
+            for ((c, e), v) in p.hom[..modes].iter().zip(eta).zip(eta_dot) {
+                let (en, vn) = homogeneous(undamped, c, *e, *v);
+                *e = en + 0.0 + 0.0;
+                *v = vn + 0.0 + 0.0;
+            }
+        } else {
+            for n in 0..modes {
+                let (e, v) = homogeneous(undamped, &p.hom[n], eta[n], eta_dot[n]);
+                let c = &p.lin[n];
+                eta[n] = e + forced(c[0], a0) + forced(c[1], a1);
+                eta_dot[n] = v + forced(c[2], a0) + forced(c[3], a1);
+            }
         }
         state.time += h;
         Ok(())

@@ -730,6 +730,15 @@ impl Sim {
         let end = t + h;
         let (fail, discard) = step_errors(t, h);
         let chain = &self.chain;
+        let mut pieces = chain.segments(t, end);
+        if let (Some((a, b, true)), None) = (pieces.next(), pieces.next()) {
+            // At rest over the whole step: the closed form, no work bound to check.
+            return self
+                .plant
+                .step_linear(&mut self.stepper, &mut self.next, b - a, 0.0, 0.0)
+                .map(|()| None)
+                .map_err(fail);
+        }
         let substeps: usize = chain
             .segments(t, end)
             .filter(|s| !s.2)
