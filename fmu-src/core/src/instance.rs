@@ -138,6 +138,13 @@ impl<M> Snapshot<M> {
     }
 }
 
+/// Value references below this are looked up in a table (larger ones by a search of the
+/// sorted index): 4096 entries of 4 bytes at most per instance.
+const DIRECT_INDEX: usize = 4096;
+
+/// No row at this value reference.
+const NO_ROW: u32 = u32::MAX;
+
 /// Tolerance of the communication point check: `|t - time| <= TIME_TOL * (1 + |time|)`.
 pub const TIME_TOL: f64 = 1e-9;
 
@@ -152,6 +159,9 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
     /// `(value reference, table row)`, sorted by value reference.
     index: Vec<(u32, usize)>,
+    /// The table row of each value reference below [`DIRECT_INDEX`] ([`NO_ROW`] where none):
+    /// one load per lookup instead of a search.
+    direct: Vec<u32>,
     /// In Initialization Mode: the model as exit of initialization would make it from the
     /// parameters set so far, built when an initial unknown is read and dropped by every setter
     /// (exit of initialization then takes it instead of building again).
@@ -241,6 +251,18 @@ impl<M: Model> Instance<M> {
             .map(|(i, v)| (v.value_reference, i))
             .collect();
         index.sort_unstable();
+        let span = index
+            .iter()
+            .map(|&(vr, _)| vr as usize + 1)
+            .filter(|&n| n <= DIRECT_INDEX)
+            .max()
+            .unwrap_or(0);
+        let mut direct = vec![NO_ROW; span];
+        for &(vr, row) in &index {
+            if let Some(d) = direct.get_mut(vr as usize) {
+                *d = row as u32;
+            }
+        }
         Instance {
             model: M::new(),
             clock: Clock::fresh(),
@@ -248,6 +270,7 @@ impl<M: Model> Instance<M> {
             logger,
             strings: Vec::new(),
             index,
+            direct,
             preview: RefCell::new(None),
         }
     }
@@ -295,11 +318,17 @@ impl<M: Model> Instance<M> {
         vr: u32,
         ty: VarType,
     ) -> Result<(&'static Variable, &'static Access<M>), CallError> {
-        let i = self
-            .index
-            .binary_search_by_key(&vr, |e| e.0)
-            .map_err(|_| CallError::UnknownValueReference(vr))?;
-        let row = self.index[i].1;
+        let row = match self.direct.get(vr as usize) {
+            Some(&r) if r != NO_ROW => r as usize,
+            Some(_) => return Err(CallError::UnknownValueReference(vr)),
+            None => {
+                let i = self
+                    .index
+                    .binary_search_by_key(&vr, |e| e.0)
+                    .map_err(|_| CallError::UnknownValueReference(vr))?;
+                self.index[i].1
+            }
+        };
         let v = &M::DEFINITION.variables[row];
         if v.var_type() != ty {
             return Err(CallError::WrongType {
