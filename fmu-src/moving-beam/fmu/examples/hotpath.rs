@@ -1,8 +1,10 @@
 //! Wall-clock cost of the hot calls through the C ABI, default model, 1 ms steps: `fmi2DoStep`
 //! during the move (t in [0, 3) s), `fmi2DoStep` at rest after it, and `fmi2GetReal` of the ten
 //! most plotted outputs (the `PLOTTED` list of the `do_step` bench) right after each step of the
-//! move. Prints one JSON line: the median and the minimum over `reps` repetitions of the mean
-//! per call, ns. It uses only the C ABI, so the same file measures any commit. A second argument
+//! move (and of the first eight of them, without the two residual norms, over the next 3000
+//! steps, 3 s to 6 s: at rest). Every call is timed alone; prints one JSON line: the median call over `reps`
+//! repetitions, ns, less the median cost of reading the clock (robust to the preemptions of a
+//! loaded machine, which a mean is not). It uses only the C ABI, so the same file measures any commit. A second argument
 //! `move`, `rest` or `read` runs that part alone: under callgrind
 //! `--toggle-collect=fmi2DoStep` (or `fmi2GetReal`) then counts the instructions of those calls
 //! (3000 steps of the move, 20,000 at rest, 3000 reads):
@@ -73,8 +75,18 @@ fn step(c: Fmi2Component, k: u64) {
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+/// Time `f` alone, ns.
+fn timed(f: impl FnOnce()) -> f64 {
+    let start = Instant::now();
+    f();
+    start.elapsed().as_nanos() as f64
 }
 
 fn main() {
@@ -103,57 +115,61 @@ fn main() {
         })
         .collect();
     let mut ten = [0.0; 10];
-    let (mut moving, mut rest, mut read) = (vec![0.0], vec![0.0], vec![0.0]);
+    // Every call timed alone: the median is what one call costs when the process is not
+    // preempted (the machine may be loaded), less the clock's own cost.
+    let clock = median((0..10_000).map(|_| timed(|| ())).collect());
+    let (mut moving, mut rest, mut read) = (Vec::new(), Vec::new(), Vec::new());
+    // The same read without the two residual norms (the first eight of `PLOTTED`).
+    let mut read8 = Vec::new();
     for _ in 0..reps {
         if runs("move") || runs("rest") {
             let c = initialized(&cb, &guid);
-            let start = Instant::now();
             for k in 0..MOVE_STEPS {
-                step(c, k);
+                moving.push(timed(|| step(c, k)));
             }
-            moving.push(start.elapsed().as_nanos() as f64 / MOVE_STEPS as f64);
             if runs("rest") {
-                let start = Instant::now();
                 for k in MOVE_STEPS..MOVE_STEPS + REST_STEPS {
-                    step(c, k);
+                    rest.push(timed(|| step(c, k)));
                 }
-                rest.push(start.elapsed().as_nanos() as f64 / REST_STEPS as f64);
             }
             // SAFETY: freed exactly once.
             unsafe { abi::fmi2FreeInstance(c) };
         }
         if runs("read") {
             let c = initialized(&cb, &guid);
-            let mut spent = 0.0;
             for k in 0..MOVE_STEPS {
                 step(c, k);
-                let start = Instant::now();
                 // SAFETY: live instance, buffers of matching length.
-                let s = unsafe { abi::fmi2GetReal(c, plotted.as_ptr(), 10, ten.as_mut_ptr()) };
-                spent += start.elapsed().as_nanos() as f64;
-                assert_eq!(s, 0);
+                let t = timed(|| unsafe {
+                    assert_eq!(
+                        abi::fmi2GetReal(c, plotted.as_ptr(), 10, ten.as_mut_ptr()),
+                        0
+                    );
+                });
+                read.push(t);
             }
-            read.push(spent / MOVE_STEPS as f64);
+            for k in MOVE_STEPS..2 * MOVE_STEPS {
+                step(c, k);
+                // SAFETY: live instance, buffers of matching length.
+                let t = timed(|| unsafe {
+                    assert_eq!(
+                        abi::fmi2GetReal(c, plotted.as_ptr(), 8, ten.as_mut_ptr()),
+                        0
+                    );
+                });
+                read8.push(t);
+            }
             // SAFETY: freed exactly once.
             unsafe { abi::fmi2FreeInstance(c) };
         }
     }
-    // The leading 0 of each list stands for a part not run.
-    for v in [&mut moving, &mut rest, &mut read] {
-        if v.len() > 1 {
-            v.remove(0);
-        }
-    }
-    let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let net = |v: Vec<f64>| (median(v) - clock).max(0.0);
     println!(
-        "{{\"reps\": {reps}, \"do_step_move_ns\": {:.1}, \"do_step_move_min_ns\": {:.1}, \
-         \"do_step_rest_ns\": {:.1}, \"do_step_rest_min_ns\": {:.1}, \
-         \"get_real_10_ns\": {:.1}, \"get_real_10_min_ns\": {:.1}}}",
-        median(moving.clone()),
-        min(&moving),
-        median(rest.clone()),
-        min(&rest),
-        median(read.clone()),
-        min(&read)
+        "{{\"reps\": {reps}, \"clock_ns\": {clock:.1}, \"do_step_move_ns\": {:.1}, \
+         \"do_step_rest_ns\": {:.1}, \"get_real_10_ns\": {:.1}, \"get_real_8_ns\": {:.1}}}",
+        net(moving),
+        net(rest),
+        net(read),
+        net(read8)
     );
 }
