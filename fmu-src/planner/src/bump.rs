@@ -262,13 +262,18 @@ impl GevreyBump {
     }
 
     /// The jet of `psi` at `t` to the given order (any real `t`; constant outside `(0, T)`).
+    ///
+    /// The quadrature nodes of `psi(t)` are evaluated one per coefficient of the jet's
+    /// exponential ([`Jet::exp_beside`]), where they overlap its chain of additions; the value
+    /// is the one [`Self::value`] gives.
     pub fn jet(&self, t: f64, order: usize) -> Jet {
         let order = order.min(crate::jet::MAX_ORDER);
-        let mut out = Jet::constant(self.value(t), order);
         if t <= 0.0 || t >= self.duration || order == 0 {
-            return out;
+            return Jet::constant(self.value(t), order);
         }
-        let q = self.psi0_over_integral_jet(t, order - 1);
+        let mut value = PendingValue::new(self, t);
+        let q = self.psi0_jet_beside(t, order - 1, || value.step(self));
+        let mut out = Jet::constant(value.finish(self), order);
         for k in 0..order {
             out.set_coeff(k + 1, -q.coeff(k) / (k + 1) as f64);
         }
@@ -277,6 +282,12 @@ impl GevreyBump {
 
     /// The jet of `psi_0 / I = -psi'` at `t` in `(0, T)` (see the module documentation).
     pub fn psi0_over_integral_jet(&self, t: f64, order: usize) -> Jet {
+        self.psi0_jet_beside(t, order, || {})
+    }
+
+    /// [`Self::psi0_over_integral_jet`] with `beside` run once per coefficient of its
+    /// exponential (not at all where the coefficients underflow).
+    fn psi0_jet_beside(&self, t: f64, order: usize, beside: impl FnMut()) -> Jet {
         let big_t = self.duration;
         let tau0 = t / big_t;
         let tau1 = (big_t - t) / big_t;
@@ -302,7 +313,7 @@ impl GevreyBump {
         let v = u.powf(-self.p);
         let mut g = -v;
         g.set_coeff(0, 0.0);
-        let e = g.exp();
+        let e = g.exp_beside(beside);
         let ln_hinv = -h.ln();
         let mut out = Jet::constant(0.0, order);
         let scale = ln_scale.exp();
@@ -326,9 +337,97 @@ impl GevreyBump {
     }
 }
 
+/// [`GevreyBump::value`] at one `t` in `(0, T)` with the integrand at the quadrature nodes
+/// evaluated one at a time ([`Self::step`]) and summed in node order ([`Self::finish`]): the
+/// same operations as `value`, in an order that lets them overlap other work.
+struct PendingValue {
+    /// `int_0^{start} e` of the panel the rule starts from.
+    base: f64,
+    /// Midpoint and half width of the rule's interval.
+    mid: f64,
+    half_width: f64,
+    /// `psi = 1 - F/I` (`t <= T/2`) or `F(T - t)/I`.
+    lower: bool,
+    /// The rule is empty: `t` (or `T - t`) is a panel start.
+    exact: bool,
+    values: [f64; GL_POINTS],
+    done: usize,
+}
+
+impl PendingValue {
+    fn new(b: &GevreyBump, t: f64) -> PendingValue {
+        let lower = t <= 0.5 * b.duration;
+        let x = if lower { t } else { b.duration - t };
+        let (base, a, exact) = match b.starts.binary_search_by(|v| v.total_cmp(&x)) {
+            Ok(i) => (b.cumulative[i], x, true),
+            Err(i) => (b.cumulative[i - 1], b.starts[i - 1], false),
+        };
+        PendingValue {
+            base,
+            mid: 0.5 * (x + a),
+            half_width: 0.5 * (x - a),
+            lower,
+            exact,
+            values: [0.0; GL_POINTS],
+            done: if exact { GL_POINTS } else { 0 },
+        }
+    }
+
+    /// Evaluate the next node, if any is left.
+    fn step(&mut self, b: &GevreyBump) {
+        if self.done < GL_POINTS {
+            let x = b.nodes[self.done];
+            self.values[self.done] = b.scaled_psi0(self.mid + self.half_width * x);
+            self.done += 1;
+        }
+    }
+
+    /// The remaining nodes, then `psi(t)`.
+    fn finish(mut self, b: &GevreyBump) -> f64 {
+        while self.done < GL_POINTS {
+            self.step(b);
+        }
+        let f = if self.exact {
+            self.base
+        } else {
+            let mut s = 0.0;
+            for (w, v) in b.weights.iter().zip(&self.values) {
+                s += w * v;
+            }
+            self.base + s * self.half_width
+        };
+        if self.lower {
+            1.0 - f / b.ie
+        } else {
+            f / b.ie
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The jet's value, its nodes evaluated beside the exponential, is `value` bitwise: at
+    /// panel starts (an empty rule), on both halves, and where the derivatives underflow.
+    #[test]
+    fn jet_value_is_value_bitwise() {
+        for (s, big_t) in [(1.5, 3.0), (1.2, 0.7), (1.9, 40.0)] {
+            let b = GevreyBump::new(s, big_t).unwrap();
+            let starts: Vec<f64> = b.starts.iter().flat_map(|&x| [x, big_t - x]).collect();
+            let grid = (1..1000).map(|i| big_t * i as f64 / 1000.0);
+            let ends = [1e-300, 1e-30, 1e-3 * big_t, big_t * (1.0 - 1e-12)];
+            for t in grid.chain(starts).chain(ends) {
+                for order in [1, 5, 25] {
+                    assert_eq!(
+                        b.jet(t, order).value().to_bits(),
+                        b.value(t).to_bits(),
+                        "s = {s}, T = {big_t}, t = {t}, order {order}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn bump_limits_and_symmetry() {

@@ -164,6 +164,13 @@ impl Jet {
     /// Terms with `u_j = 0` are skipped while every `e_i` so far is finite (see
     /// [`Self::support`]): the result is bitwise that of the full sums.
     pub fn exp(&self) -> Jet {
+        self.exp_beside(|| {})
+    }
+
+    /// [`Self::exp`], calling `beside` once per coefficient: independent work placed there
+    /// runs while the recurrence waits on its chain of additions (the values are those of
+    /// [`Self::exp`]).
+    pub fn exp_beside(&self, mut beside: impl FnMut()) -> Jet {
         let n = self.order;
         let top = self.support();
         let mut e = Jet::zero_like(n);
@@ -175,6 +182,7 @@ impl Jet {
         }
         let mut finite = e.c[0].is_finite();
         for k in 1..=n {
+            beside();
             let last = if finite { k.min(top) } else { k };
             let mut s = 0.0;
             for (a, b) in ju[1..=last].iter().zip(e.c[k - last..k].iter().rev()) {
