@@ -203,6 +203,23 @@ pub struct Planner {
     transition: Option<Transition>,
 }
 
+/// `y0 psi + yT (1 - psi)` for constant `y0 = a` and `yT = b` (m) without the intermediate
+/// jets: coefficient `k` is `(0 + a psi_k) + (0 + b (1 - psi)_k)`, what the products by the
+/// constant jets and their sum form (bitwise), valid where every value is finite (`None`
+/// otherwise: the jets' own arithmetic decides there).
+fn constant_blend(a: f64, b: f64, psi: &Jet) -> Option<Jet> {
+    let finite = a.is_finite() && b.is_finite() && psi.is_finite();
+    if !finite {
+        return None;
+    }
+    let mut y = Jet::constant(0.0, psi.order());
+    for (k, &p) in psi.coeffs().iter().enumerate() {
+        let one_minus = if k == 0 { -p + 1.0 } else { -p };
+        y.set_coeff(k, (0.0 + a * p) + (0.0 + b * one_minus));
+    }
+    Some(y)
+}
+
 impl Planner {
     /// Validates the configuration and precomputes everything (`O(N)` generating functions).
     pub fn new(config: &PlannerConfig) -> Result<Planner, PlanError> {
@@ -480,6 +497,11 @@ impl Planner {
             Some(tr) => tr.complement_jet(tau, order),
             None => self.bump.jet(tau, order),
         };
+        if let (Some(a), Some(b)) = (self.config.y0.as_constant(), self.config.yt.as_constant()) {
+            if let Some(y) = constant_blend(a, b, &psi) {
+                return y;
+            }
+        }
         let y0 = self.config.y0.eval_jet(&Jet::variable(tau, order));
         let yt = self.config.yt.eval_jet(&Jet::variable(tau - big_t, order));
         let one_minus = -psi + 1.0;
