@@ -148,6 +148,14 @@ fn main() {
                 });
                 read.push(t);
             }
+            // SAFETY: freed exactly once.
+            unsafe { abi::fmi2FreeInstance(c) };
+        }
+        if runs("read8") {
+            let c = initialized(&cb, &guid);
+            for k in 0..MOVE_STEPS {
+                step(c, k);
+            }
             for k in MOVE_STEPS..2 * MOVE_STEPS {
                 step(c, k);
                 // SAFETY: live instance, buffers of matching length.
