@@ -43,11 +43,14 @@ enum Value {
     Str(&'static str),
 }
 
+/// Parameters and their values, set before initialization.
+type Params = Vec<(&'static str, Value)>;
+
 /// One run: parameters set before initialization, the stop time, the step, the read stride,
 /// and what happens at the communication points.
 struct Run {
     name: &'static str,
-    params: Vec<(&'static str, Value)>,
+    params: Params,
     stop: f64,
     h: f64,
     stride: u64,
@@ -288,7 +291,7 @@ fn main() {
     let guid = CString::new(MovingBeam::DEFINITION.guid()).unwrap();
     let o = outputs();
     use Value::*;
-    let cases: Vec<(&'static str, Vec<(&'static str, Value)>, Events)> = vec![
+    let cases: Vec<(&'static str, Params, Events)> = vec![
         ("default experiment (paper Example 1)", vec![], Events::None),
         (
             "paper Example 2",
