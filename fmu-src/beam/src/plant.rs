@@ -370,7 +370,7 @@ impl Plant {
     /// by the discretization's own quadrature (Gauss per element for `fem`,
     /// trapezoid with difference quotients for `fd`).
     ///
-    /// The quadrature points are taken [`NORM_BLOCK`] at a time with the mode loop outside, so
+    /// The quadrature points are taken 4 at a time (`NORM_BLOCK`) with the mode loop outside, so
     /// the per-point sums over the modes vectorize; each point's sums still add the modes in
     /// order and the points are added in order, so the result does not depend on the block
     /// (the lanes past the last point are computed and not used).
