@@ -28,6 +28,9 @@ impl Basis {
     }
 }
 
+/// Quadrature points [`Plant::norms`] takes at once.
+const NORM_BLOCK: usize = 4;
+
 /// Residual norms of the deflection over `(0, L)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Norms {
@@ -63,10 +66,12 @@ pub struct Plant {
     quad_x: Vec<f64>,
     quad_weight: Vec<f64>,
     quad_rho: Vec<f64>,
-    /// Mode values at the quadrature points, `nq x modes`, and their derivatives.
+    /// Mode values at the quadrature points, `nq x modes`.
     q_phi: DMatrix<f64>,
-    q_phi_x: DMatrix<f64>,
-    q_phi_xx: DMatrix<f64>,
+    /// `[phi_n, phi_n', phi_n'']` at the quadrature points of block `b` of [`NORM_BLOCK`]
+    /// points (0 past the last point), for mode `n` at `b * modes + n`: the layout
+    /// [`Plant::norms`] reads in order.
+    norm_blocks: Vec<[[f64; NORM_BLOCK]; 3]>,
     q_d: Vec<[f64; 3]>,
     tip: Sensor,
 }
@@ -173,6 +178,19 @@ impl Plant {
         let q_phi = &disc.quad_value * &shapes;
         let q_phi_x = &disc.quad_dx * &shapes;
         let q_phi_xx = &disc.quad_dxx * &shapes;
+        let nq = disc.quad_x.len();
+        let mut norm_blocks = Vec::with_capacity(nq.div_ceil(NORM_BLOCK) * config.modes);
+        for start in (0..nq).step_by(NORM_BLOCK) {
+            for n in 0..config.modes {
+                let mut row = [[0.0; NORM_BLOCK]; 3];
+                for (i, q) in (start..nq.min(start + NORM_BLOCK)).enumerate() {
+                    row[0][i] = q_phi[(q, n)];
+                    row[1][i] = q_phi_x[(q, n)];
+                    row[2][i] = q_phi_xx[(q, n)];
+                }
+                norm_blocks.push(row);
+            }
+        }
         let dv = &disc.quad_value * &static_dof;
         let dx = &disc.quad_dx * &static_dof;
         let dxx = &disc.quad_dxx * &static_dof;
@@ -215,8 +233,7 @@ impl Plant {
             quad_weight: disc.quad_weight,
             quad_rho: disc.quad_rho,
             q_phi,
-            q_phi_x,
-            q_phi_xx,
+            norm_blocks,
             q_d,
             tip,
         })
@@ -352,23 +369,44 @@ impl Plant {
     /// `||w||_H2` and `||w_t||_L2` over `(0, L)` of the full deflection `w = f + r`,
     /// by the discretization's own quadrature (Gauss per element for `fem`,
     /// trapezoid with difference quotients for `fd`).
+    ///
+    /// The quadrature points are taken 4 at a time (`NORM_BLOCK`) with the mode loop outside, so
+    /// the per-point sums over the modes vectorize; each point's sums still add the modes in
+    /// order and the points are added in order, so the result does not depend on the block
+    /// (the lanes past the last point are computed and not used).
     pub fn norms(&self, state: &ModalState, cart: &Cart) -> Norms {
         let (mut h2, mut l2) = (0.0, 0.0);
         let a = cart.acceleration;
-        for q in 0..self.quad_x.len() {
-            let d = self.q_d[q];
-            let (mut r, mut rx, mut rxx) = (-d[0] * a, -d[1] * a, -d[2] * a);
-            let mut rt = -d[0] * cart.jerk;
-            for n in 0..self.modes() {
-                r += self.q_phi[(q, n)] * state.eta[n];
-                rx += self.q_phi_x[(q, n)] * state.eta[n];
-                rxx += self.q_phi_xx[(q, n)] * state.eta[n];
-                rt += self.q_phi[(q, n)] * state.eta_dot[n];
+        let nq = self.quad_x.len();
+        let modes = self.modes();
+        let (eta, eta_dot) = (&state.eta[..modes], &state.eta_dot[..modes]);
+        for (b, rows) in self.norm_blocks.chunks_exact(modes).enumerate() {
+            let start = b * NORM_BLOCK;
+            let len = NORM_BLOCK.min(nq - start);
+            let mut r = [0.0; NORM_BLOCK];
+            let mut rx = [0.0; NORM_BLOCK];
+            let mut rxx = [0.0; NORM_BLOCK];
+            let mut rt = [0.0; NORM_BLOCK];
+            for i in 0..len {
+                let d = self.q_d[start + i];
+                (r[i], rx[i], rxx[i]) = (-d[0] * a, -d[1] * a, -d[2] * a);
+                rt[i] = -d[0] * cart.jerk;
             }
-            let w = cart.position + r;
-            let wt = cart.velocity + rt;
-            h2 += self.quad_weight[q] * (w * w + rx * rx + rxx * rxx);
-            l2 += self.quad_weight[q] * wt * wt;
+            for (row, (&e, &ed)) in rows.iter().zip(eta.iter().zip(eta_dot)) {
+                for i in 0..NORM_BLOCK {
+                    r[i] += row[0][i] * e;
+                    rx[i] += row[1][i] * e;
+                    rxx[i] += row[2][i] * e;
+                    rt[i] += row[0][i] * ed;
+                }
+            }
+            for i in 0..len {
+                let wq = self.quad_weight[start + i];
+                let w = cart.position + r[i];
+                let wt = cart.velocity + rt[i];
+                h2 += wq * (w * w + rx[i] * rx[i] + rxx[i] * rxx[i]);
+                l2 += wq * wt * wt;
+            }
         }
         Norms {
             w_h2: h2.sqrt(),
