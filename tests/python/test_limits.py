@@ -112,3 +112,34 @@ def test_minimal_move_from_a_running_y0(beam_md, beam_dir, lims, modes):
     assert after.max() <= 1e-20
     assert tip <= 1e-10
     assert not exceeded
+
+
+@pytest.mark.parametrize("method", ["rigid", "zv", "zvd", "ei"])
+def test_shaped_methods_with_minimal_timing_keep_the_limits(beam_md, beam_dir, method):
+    """ff.method other than flatness with planner.timing = minimal: the flat output's step is
+    the shortest within the limits, the shaper lengthens it by its own length, and the shaped
+    cart motion (ff.* at 1 ms) stays within every limit."""
+    lims = (0.5, 2.0, 20.0)
+    inst = Instance(beam_md, beam_dir)
+    inst.initialize(**{"planner__timing": "minimal", "ff__method": method},
+                    **{k.replace(".", "__"): x for k, x in limits(*lims).items()})
+    duration = inst.get("move.duration")
+    omega1 = inst.get("plannerModel.omega1")
+    h = 1e-3
+    names = ["ff.velocity", "ff.acceleration", "ff.jerk", "ff.position"]
+    rows = [inst.get_reals(names)]
+    for _ in range(int(np.ceil((duration + 0.2) / h))):
+        inst.step(h)
+        rows.append(inst.get_reals(names))
+    exceeded = inst.get("limits.exceeded")
+    inst.free()
+    data = np.array(rows)
+    ratios = np.max(np.abs(data[:, :3]), axis=0) / np.array(lims)
+    print(f"{method}: move.duration {duration:.4f} s (pi/omega1 {np.pi / omega1:.4f} s), "
+          f"peak/limit {ratios}, final ff.position {data[-1, 3]:.3e} m")
+    assert np.all(ratios <= 1.0 + 1e-6)
+    assert not exceeded
+    assert abs(data[-1, 3]) <= 1e-15 and np.all(np.abs(data[-1, :3]) <= 1e-12)
+    if method == "rigid":
+        # The rigid step itself uses the limits.
+        assert np.max(ratios) > 1.0 - 1e-3

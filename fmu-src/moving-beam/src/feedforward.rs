@@ -10,16 +10,20 @@
 //!   first `ff.shapedModes` natural frequencies (several modes by convolution) with
 //!   `beam.damping` as the design damping ratio; the move lasts the shaper's length longer.
 //!
-//! The shaped methods need a rest-to-rest move (constant `planner.y0` and `planner.yT`), an
-//! experiment that starts before it, fixed timing and no velocity, acceleration or jerk limit
-//! (the limits and the minimal timing are those of the flatness-based input and are not carried
-//! over to a shaped one yet); each is refused at initialization naming `ff.method`. The travel
-//! holds: the Gevrey step of `y` is monotone and the shaper's amplitudes are positive with sum 1.
+//! The shaped methods need a rest-to-rest move (constant `planner.y0` and `planner.yT`) and an
+//! experiment that starts before it; each is refused at initialization naming `ff.method`.
+//! With the rigid and shaped methods the drive limits and `planner.timing = minimal` hold for
+//! the flat output's step `y` ([`planner::CartInput::FlatOutput`]: the minimal move is the
+//! shortest `y` within the limits, the report's peaks are `y`'s): a shaped cart motion `sum_i
+//! A_i y(t - t_i)` has positive amplitudes with sum 1, so each of its derivatives is a convex
+//! combination of `y`'s and stays within every limit `y` respects (its peaks may be lower; the
+//! shaped move is not the shortest shaped motion within the limits, only a bound on it). The
+//! travel holds for the same reason when `y` keeps it.
 
 use crate::variables::Params;
 use fmu_core::ModelError;
 use planner::shaper::{Shaper, ShaperKind};
-use planner::{DriveLimits, PlannerConfig, Timing};
+use planner::{CartInput, PlannerConfig};
 
 /// The parameter of the method.
 pub const METHOD: &str = "ff.method";
@@ -47,14 +51,21 @@ fn method(name: &str) -> Result<Method, ModelError> {
     }
 }
 
+/// What the drive limits hold for with `ff.method`: the series for `flatness`, the flat output
+/// for the others (see the module documentation).
+pub fn cart_input(p: &Params) -> Result<CartInput, ModelError> {
+    Ok(match method(&p.ff_method)? {
+        Method::Flatness => CartInput::Series,
+        Method::Rigid | Method::Shaped(_) => CartInput::FlatOutput,
+    })
+}
+
 /// The input shaper of `ff.method` (`None` for `flatness`, [`Shaper::identity`] for `rigid`),
 /// designed on the first `ff.shapedModes` of `mode_omegas` (rad/s, the planner model's natural
 /// frequencies), after checking that the method fits the move.
 pub fn shaper(
     p: &Params,
     config: &PlannerConfig,
-    timing: Timing,
-    limits: &DriveLimits,
     start_time: f64,
     mode_omegas: &[f64],
 ) -> Result<Option<Shaper>, ModelError> {
@@ -74,12 +85,6 @@ pub fn shaper(
     }
     if start_time > config.t0 {
         return refuse("needs the experiment to start at or before the move (planner.t0)");
-    }
-    if timing != Timing::Fixed || limits.any_rate() {
-        return refuse(
-            "is not combined with planner.timing = minimal or with velocity, acceleration or \
-             jerk limits yet (they hold for the flatness-based input)",
-        );
     }
     let Some(kind) = kind else {
         return Ok(Some(Shaper::identity()));

@@ -23,8 +23,8 @@ use crate::variables::Params;
 use fmu_core::ModelError;
 use planner::shape::{BasisConfig, TransitionBasis};
 use planner::{
-    minimal_from_move, plan_with_limits, DriveLimits, LimitReport, Move, MoveEnd,
-    OptimizerSettings, Planner, PlannerConfig, TimeOptimizer, Timing,
+    minimal_from_move_for, plan_with_limits_for, CartInput, DriveLimits, LimitReport, Move,
+    MoveEnd, OptimizerSettings, Planner, PlannerConfig, TimeOptimizer, Timing,
 };
 use std::sync::Arc;
 
@@ -101,12 +101,14 @@ pub fn timing(p: &Params) -> Result<Timing, ModelError> {
 
 /// Plans the move of `config` under the parameters' limits and timing. `carried` is a minimal
 /// move from a saved state: validated and used instead of a new search; `beam` names the
-/// parameters of the beam in `config` (for the errors).
+/// parameters of the beam in `config` (for the errors); `input` is what the limits hold for
+/// (the series of `ff.method = flatness`, the flat output of the rigid and shaped methods).
 pub fn plan(
     p: &Params,
     config: &PlannerConfig,
     carried: Option<&Move>,
     beam: BeamNames,
+    input: CartInput,
 ) -> Result<Motion, ModelError> {
     let limits = drive_limits(p)?;
     let timing = timing(p)?;
@@ -126,13 +128,13 @@ pub fn plan(
         (Timing::Minimal, Some(mv)) => {
             let basis = TransitionBasis::new(&BasisConfig::default())
                 .map_err(|e| ModelError::State(format!("the carried minimal move: {e}")))?;
-            minimal_from_move(config, &limits, &Arc::new(basis), mv)
+            minimal_from_move_for(config, &limits, &Arc::new(basis), mv, input)
                 .map_err(|e| ModelError::State(format!("the carried minimal move: {e}")))?
         }
         (_, None) => {
             let mut optimizer = TimeOptimizer::new(&OptimizerSettings::default())
                 .map_err(|e| ModelError::Initialization(e.to_string()))?;
-            plan_with_limits(config, &limits, timing, &mut optimizer)
+            plan_with_limits_for(config, &limits, timing, &mut optimizer, input)
                 .map_err(|e| limit_error(e, beam))?
         }
     };

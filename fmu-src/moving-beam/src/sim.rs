@@ -17,7 +17,7 @@ use fmu_core::model::Notes;
 use fmu_core::{Experiment, ModelError};
 use planner::{
     BeamProfile, ChainState, DriveLimits, Expr, Horizon, LimitReport, Move, MoveChain, MoveStatus,
-    PlannerConfig, Timing,
+    PlannerConfig,
 };
 use std::cell::Cell;
 use std::sync::Arc;
@@ -239,7 +239,6 @@ struct Plan {
     config: PlannerConfig,
     names: BeamNames,
     limits: DriveLimits,
-    timing: Timing,
     report: Option<LimitReport>,
     minimal_move: Option<Move>,
     chain: MoveChain,
@@ -264,7 +263,7 @@ impl Plan {
             n_terms: count("planner.N", p.n_terms)?,
             horizon: horizon(experiment),
         };
-        let motion = motion::plan(p, &config, carried, names)?;
+        let motion = motion::plan(p, &config, carried, names, feedforward::cart_input(p)?)?;
         let limits = motion::drive_limits(p)?;
         let timing = motion::timing(p)?;
         let Motion {
@@ -279,7 +278,6 @@ impl Plan {
             config,
             names,
             limits,
-            timing,
             report,
             minimal_move,
             chain,
@@ -387,14 +385,7 @@ impl Sim {
         let plan = Plan::new(p, experiment, &profile, carried)?;
         let plant = PlantParts::new(p, &profile)?;
         let (omegas, planner_omegas, mode_omegas) = plant.frequencies(p, &profile, &plan)?;
-        let shaper = feedforward::shaper(
-            p,
-            &plan.config,
-            plan.timing,
-            &plan.limits,
-            start_time,
-            &mode_omegas,
-        )?;
+        let shaper = feedforward::shaper(p, &plan.config, start_time, &mode_omegas)?;
         let chain = match shaper {
             Some(s) => plan.chain.with_shaper(s),
             None => plan.chain,

@@ -110,12 +110,15 @@ fn shaped_methods_refuse_what_they_do_not_take() {
         ("planner.y0", Value::String("0.3 + 0.01*sin(t)")),
     ]);
     assert!(msg.contains("ff.method"), "{msg}");
-    let msg = refusal(&[
+    let msg = refusal(&[zv.clone(), ("planner.t0", Value::Real(-1.0))]);
+    assert!(msg.contains("ff.method"), "{msg}");
+    // Minimal timing and limits combine with it (they hold for the flat output's step).
+    assert!(initialize::<MovingBeam>(&[
         zv.clone(),
         ("planner.timing", Value::String("minimal")),
         ("limits.velocity", Value::Real(0.5)),
-    ]);
-    assert!(msg.contains("ff.method"), "{msg}");
+    ])
+    .is_ok());
     let msg = refusal(&[("ff.method", Value::String("input shaping"))]);
     assert!(msg.contains("ff.method"), "{msg}");
 }

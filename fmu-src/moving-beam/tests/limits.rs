@@ -306,14 +306,19 @@ fn bad_combinations_are_refused_by_name() {
         ],
         "limits.position",
     );
-    // Minimal timing from a running y0.
+    // Minimal timing to a running yT (a move from a running y0 is planned).
+    refused(
+        &minimal(0.5, 2.0, 20.0, &[("planner.yT", Value::String("0.01*t"))]),
+        "planner.yT",
+    );
+    // A running y0 whose own velocity at the start exceeds the limit: no move can meet it.
     refused(
         &minimal(
             0.5,
             2.0,
             20.0,
-            &[("planner.y0", Value::String("0.3+0.01*t"))],
+            &[("planner.y0", Value::String("0.3+0.6*t"))],
         ),
-        "planner.y0",
+        "limits.velocity",
     );
 }

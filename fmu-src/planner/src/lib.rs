@@ -57,4 +57,7 @@ pub use mintime::{Base, MinimalMove, MoveRequest, OptimizerSettings, TimeOptimiz
 pub use plan::{Horizon, PlanSample, PlannedState, Planner, PlannerConfig, SeriesTail};
 pub use profile::BeamProfile;
 pub use shape::{BasisConfig, Move, Transition, TransitionBasis};
-pub use timing::{minimal_from_move, plan_with_limits, MotionPlan, Timing};
+pub use timing::{
+    minimal_from_move, minimal_from_move_for, plan_with_limits, plan_with_limits_for, CartInput,
+    MotionPlan, Timing,
+};

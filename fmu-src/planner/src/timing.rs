@@ -51,6 +51,18 @@ pub struct MotionPlan {
     pub shape: Option<Move>,
 }
 
+/// What the limits hold for: the cart motion the plan makes from its flat output `y`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CartInput {
+    /// The paper's series `f^N = sum_l c_l y^(2l)` (the flatness-based input).
+    #[default]
+    Series,
+    /// `y` itself, the rigid move (`f = y`; with an input shaper `sum_i A_i y(t - t_i)`, whose
+    /// every derivative is a convex combination of `y`'s, so a `y` within the limits keeps the
+    /// shaped motion within them).
+    FlatOutput,
+}
+
 /// Plans `config` under `limits` with the given timing (see the module documentation).
 /// `optimizer` is used for minimal timing only (its derivative grid is reused across calls).
 pub fn plan_with_limits(
@@ -59,23 +71,39 @@ pub fn plan_with_limits(
     timing: Timing,
     optimizer: &mut TimeOptimizer,
 ) -> Result<MotionPlan, LimitError> {
+    plan_with_limits_for(config, limits, timing, optimizer, CartInput::Series)
+}
+
+/// [`plan_with_limits`] with the limits on the cart motion `input` (for
+/// [`CartInput::FlatOutput`]: the shortest `y` within the limits, and the peaks of `y`).
+pub fn plan_with_limits_for(
+    config: &PlannerConfig,
+    limits: &DriveLimits,
+    timing: Timing,
+    optimizer: &mut TimeOptimizer,
+    input: CartInput,
+) -> Result<MotionPlan, LimitError> {
     limits.validate()?;
     match timing {
-        Timing::Fixed => fixed(config, limits),
-        Timing::Minimal => minimal(config, limits, optimizer),
+        Timing::Fixed => fixed(config, limits, input),
+        Timing::Minimal => minimal(config, limits, optimizer, input),
     }
 }
 
-fn fixed(config: &PlannerConfig, limits: &DriveLimits) -> Result<MotionPlan, LimitError> {
+fn fixed(
+    config: &PlannerConfig,
+    limits: &DriveLimits,
+    input: CartInput,
+) -> Result<MotionPlan, LimitError> {
     let planner = Planner::new(config)?;
-    let peaks = fixed_peaks(&planner);
+    let peaks = planner_peaks(&planner, input);
     let mut exceeded = Vec::new();
     for (limit, allowed) in peaks.exceeded(limits, LIMIT_TOLERANCE) {
         exceeded.push(Exceeded {
             limit,
             allowed,
             peak: peaks.of(limit),
-            shortest_duration: shortest_fixed(config, limits, limit),
+            shortest_duration: shortest_fixed(config, limits, limit, input),
         });
     }
     Ok(MotionPlan {
@@ -92,7 +120,13 @@ fn fixed(config: &PlannerConfig, limits: &DriveLimits) -> Result<MotionPlan, Lim
 }
 
 /// Whether the fixed shape of `config` at duration `t` respects `limit` (None: no plan).
-fn fixed_respects(config: &PlannerConfig, limits: &DriveLimits, limit: Limit, t: f64) -> bool {
+fn fixed_respects(
+    config: &PlannerConfig,
+    limits: &DriveLimits,
+    limit: Limit,
+    t: f64,
+    input: CartInput,
+) -> bool {
     let cfg = PlannerConfig {
         duration: t,
         ..config.clone()
@@ -100,7 +134,7 @@ fn fixed_respects(config: &PlannerConfig, limits: &DriveLimits, limit: Limit, t:
     let Ok(p) = Planner::new(&cfg) else {
         return false;
     };
-    !fixed_peaks(&p)
+    !planner_peaks(&p, input)
         .exceeded(limits, LIMIT_TOLERANCE)
         .iter()
         .any(|(l, _)| *l == limit)
@@ -108,13 +142,18 @@ fn fixed_respects(config: &PlannerConfig, limits: &DriveLimits, limit: Limit, t:
 
 /// The shortest duration of the fixed shape that respects `limit` (bisection to
 /// [`FIXED_DURATION_TOLERANCE`] after doubling from `config.duration`, at most 20 doublings).
-fn shortest_fixed(config: &PlannerConfig, limits: &DriveLimits, limit: Limit) -> Option<f64> {
+fn shortest_fixed(
+    config: &PlannerConfig,
+    limits: &DriveLimits,
+    limit: Limit,
+    input: CartInput,
+) -> Option<f64> {
     let mut lo = config.duration;
     let mut hi = lo;
     let mut ok = false;
     for _ in 0..20 {
         hi *= 2.0;
-        if fixed_respects(config, limits, limit, hi) {
+        if fixed_respects(config, limits, limit, hi, input) {
             ok = true;
             break;
         }
@@ -125,7 +164,7 @@ fn shortest_fixed(config: &PlannerConfig, limits: &DriveLimits, limit: Limit) ->
     }
     while hi - lo > FIXED_DURATION_TOLERANCE {
         let m = 0.5 * (lo + hi);
-        if fixed_respects(config, limits, limit, m) {
+        if fixed_respects(config, limits, limit, m, input) {
             hi = m;
         } else {
             lo = m;
@@ -145,6 +184,30 @@ pub fn fixed_peaks(planner: &Planner) -> Peaks {
         d
     };
     peaks_of(&eval, t0, big_t, PEAK_SAMPLES)
+}
+
+/// [`fixed_peaks`] of the cart motion `input` over the planner's move (for
+/// [`CartInput::FlatOutput`]: of `y`).
+pub fn planner_peaks(planner: &Planner, input: CartInput) -> Peaks {
+    match input {
+        CartInput::Series => fixed_peaks(planner),
+        CartInput::FlatOutput => {
+            let cfg = planner.config();
+            peaks_of(
+                &|t| flat_derivatives(planner, t),
+                cfg.t0,
+                cfg.duration,
+                PEAK_SAMPLES,
+            )
+        }
+    }
+}
+
+/// `y, y', .., y^(5)` of a planner's flat output at `t`.
+fn flat_derivatives(planner: &Planner, t: f64) -> [f64; 6] {
+    let mut d = [0.0; 6];
+    planner.flat_output_jet(t, 5).derivatives_into(&mut d);
+    d
 }
 
 /// Peaks of any cart motion `eval(t) = [f, .., f^(5)]` over `[t0, t0 + T]` from `samples`
@@ -231,6 +294,7 @@ fn minimal(
     config: &PlannerConfig,
     limits: &DriveLimits,
     optimizer: &mut TimeOptimizer,
+    input: CartInput,
 ) -> Result<MotionPlan, LimitError> {
     if !limits.any_rate() {
         return Err(LimitError::Unbounded);
@@ -248,18 +312,23 @@ fn minimal(
     }
     if amplitude == 0.0 && start.is_some() {
         // Nothing moves: the fixed plan is the rest state, whatever its duration.
-        return fixed(config, limits);
+        return fixed(config, limits, input);
     }
     let n_terms = config.n_terms.clamp(MINIMAL_TERMS, MAX_TERMS);
     let gf = optimizer.generating_functions(&config.profile, n_terms + 1)?;
     let c = gf.input_coefficients().to_vec();
     let (y0, t0) = (&config.y0, config.t0);
     let flat = move |t: f64, order: usize| y0.eval_jet(&Jet::variable(t - t0, order));
+    let (coefficients, omitted) = match input {
+        CartInput::Series => (&c[..=n_terms], Some(c[n_terms + 1])),
+        // f = y: the series is exact.
+        CartInput::FlatOutput => (&[1.0][..], None),
+    };
     let req = MoveRequest {
         start: config.t0,
         amplitude,
-        coefficients: &c[..=n_terms],
-        omitted: Some(c[n_terms + 1]),
+        coefficients,
+        omitted,
         limits: *limits,
         base: match start {
             Some(start) => Base::Rest(start),
@@ -373,6 +442,19 @@ pub fn minimal_from_move(
     basis: &Arc<TransitionBasis>,
     mv: &Move,
 ) -> Result<MotionPlan, LimitError> {
+    minimal_from_move_for(config, limits, basis, mv, CartInput::Series)
+}
+
+/// [`minimal_from_move`] for a move planned with [`plan_with_limits_for`] and `input` (for
+/// [`CartInput::FlatOutput`] the peaks are `y`'s and there is no series to check beyond the
+/// planner's own).
+pub fn minimal_from_move_for(
+    config: &PlannerConfig,
+    limits: &DriveLimits,
+    basis: &Arc<TransitionBasis>,
+    mv: &Move,
+    input: CartInput,
+) -> Result<MotionPlan, LimitError> {
     limits.validate()?;
     let bad = |what: &'static str, value: f64| LimitError::CarriedMove { what, value };
     let (_, _, amplitude) = blend(config)?;
@@ -406,13 +488,19 @@ pub fn minimal_from_move(
         },
         transition,
     )?;
-    let eval = |t: f64| {
-        let mut d = [0.0; 6];
-        planner.input_derivatives(t, &mut d);
-        d
+    let eval = |t: f64| match input {
+        CartInput::Series => {
+            let mut d = [0.0; 6];
+            planner.input_derivatives(t, &mut d);
+            d
+        }
+        CartInput::FlatOutput => flat_derivatives(&planner, t),
     };
     let peaks = peaks_of(&eval, mv.start, mv.duration, PEAK_SAMPLES);
-    let ratios = series_ratios(&planner, limits);
+    let ratios = match input {
+        CartInput::Series => series_ratios(&planner, limits),
+        CartInput::FlatOutput => [0.0; 3],
+    };
     let worst = (0..3).fold(0, |b, k| if ratios[k] > ratios[b] { k } else { b });
     let ratio = ratios[worst];
     if ratio.is_nan() || ratio > CARRIED_SERIES_RATIO {
