@@ -96,7 +96,17 @@ impl ModelDescription {
         end(w, "ModelVariables")?;
         start(w, BytesStart::new("ModelStructure"))?;
         self.unknowns_fmi3(w, "Output", &self.model_structure.outputs)?;
-        self.unknowns_fmi3(w, "InitialUnknown", &self.model_structure.initial_unknowns)?;
+        let initial: Vec<Unknown> = self
+            .model_structure
+            .initial_unknowns
+            .iter()
+            .filter(|u| {
+                let local = self.variables[u.index - 1].causality == "local";
+                !(local && self.model_structure.continuous.contains(&u.index))
+            })
+            .cloned()
+            .collect();
+        self.unknowns_fmi3(w, "InitialUnknown", &initial)?;
         end(w, "ModelStructure")?;
         end(w, "fmiModelDescription")
     }
@@ -150,7 +160,12 @@ impl ModelDescription {
             let mut e = BytesStart::new(element);
             e.push_attribute(("valueReference", unknown.to_string().as_str()));
             if let Some(d) = &u.dependencies {
-                let s: Vec<String> = d.iter().map(|i| vr(*i).to_string()).collect();
+                // Co-Simulation only: the continuous states are not knowns.
+                let s: Vec<String> = d
+                    .iter()
+                    .filter(|i| !self.model_structure.continuous.contains(i))
+                    .map(|i| vr(*i).to_string())
+                    .collect();
                 e.push_attribute(("dependencies", s.join(" ").as_str()));
             }
             empty(w, e)?;

@@ -21,6 +21,9 @@ pub struct ModelDescription {
     pub generation_tool: String,
     /// `<CoSimulation>`.
     pub co_simulation: CoSimulation,
+    /// `<ModelExchange>`, declared when the table has continuous states (rows with a
+    /// `derivative`); same `modelIdentifier` and capabilities as `<CoSimulation>`.
+    pub model_exchange: Option<ModelExchange>,
     /// `<UnitDefinitions>`.
     pub units: Vec<UnitDefinition>,
     /// `<LogCategories>`: name, description.
@@ -46,6 +49,23 @@ pub struct CoSimulation {
     pub can_interpolate_inputs: bool,
     /// `maxOutputDerivativeOrder`.
     pub max_output_derivative_order: u32,
+    /// `canGetAndSetFMUstate`.
+    pub can_get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate`.
+    pub can_serialize_fmu_state: bool,
+    /// `providesDirectionalDerivative`.
+    pub provides_directional_derivative: bool,
+    /// `canNotUseMemoryManagementFunctions`.
+    pub can_not_use_memory_management_functions: bool,
+}
+
+/// `<ModelExchange>` capabilities (FMI 2.0 standard, section 3.3.1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelExchange {
+    /// `modelIdentifier` (the same as the `<CoSimulation>` one: one binary serves both).
+    pub model_identifier: String,
+    /// `completedIntegratorStepNotNeeded`.
+    pub completed_integrator_step_not_needed: bool,
     /// `canGetAndSetFMUstate`.
     pub can_get_and_set_fmu_state: bool,
     /// `canSerializeFMUstate`.
@@ -132,6 +152,8 @@ pub struct ScalarVariable {
     pub variability: &'static str,
     /// `initial` (left out when `None`).
     pub initial: Option<&'static str>,
+    /// `derivative`: the 1-based index of the state this variable is the derivative of.
+    pub derivative: Option<usize>,
     /// The type element.
     pub typed: TypedAttributes,
 }
@@ -151,13 +173,20 @@ pub struct Unknown {
 pub struct ModelStructure {
     /// `<Outputs>`.
     pub outputs: Vec<Unknown>,
+    /// `<Derivatives>`: the state derivatives in table order (the order of the continuous
+    /// state vector), with their dependencies on states and inputs.
+    pub derivatives: Vec<Unknown>,
+    /// 1-based indices of the continuous states and of their derivatives (what only Model
+    /// Exchange knows of; the FMI 3.0 Co-Simulation document leaves them out of its structure).
+    pub continuous: Vec<usize>,
     /// `<InitialUnknowns>`.
     pub initial_unknowns: Vec<Unknown>,
 }
 
 /// The `<ScalarVariable>` of a table row.
-fn scalar_variable(v: &fmu_core::Variable) -> ScalarVariable {
+fn scalar_variable(def: &ModelDefinition, v: &fmu_core::Variable) -> ScalarVariable {
     ScalarVariable {
+        derivative: v.derivative.and_then(|s| def.xml_index(s)),
         name: v.name.into(),
         value_reference: v.value_reference,
         description: v.description.into(),
@@ -185,34 +214,52 @@ fn scalar_variable(v: &fmu_core::Variable) -> ScalarVariable {
     }
 }
 
-/// `<ModelStructure>`: every output with its input dependencies as sorted 1-based indices,
-/// and the initial unknowns (outputs with `initial` approx or calculated, calculated
-/// parameters) without a `dependencies` attribute.
+/// Sorted 1-based indices of `vrs`.
+fn indices(def: &ModelDefinition, vrs: &[u32]) -> Result<Vec<usize>, TableError> {
+    let mut deps = vrs
+        .iter()
+        .map(|d| {
+            def.xml_index(*d)
+                .ok_or(TableError::UnknownDependency { vr: *d })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    deps.sort_unstable();
+    Ok(deps)
+}
+
+/// `<ModelStructure>`: every output with its dependencies (inputs, and states when there are
+/// any) as sorted 1-based indices, the state derivatives likewise, and the initial unknowns
+/// (outputs with `initial` approx or calculated, calculated parameters, states and state
+/// derivatives with `initial` approx or calculated) without a `dependencies` attribute.
 fn model_structure(def: &ModelDefinition) -> Result<ModelStructure, TableError> {
-    let index = |vr: u32| {
-        def.xml_index(vr)
-            .ok_or(TableError::UnknownDependency { vr })
-    };
     let mut outputs = Vec::new();
+    let mut derivatives = Vec::new();
     let mut initial_unknowns = Vec::new();
+    let states: Vec<u32> = def.variables.iter().filter_map(|v| v.derivative).collect();
+    let mut continuous = Vec::new();
     for (k, v) in def.variables.iter().enumerate() {
         let idx = k + 1;
         if v.causality == Causality::Output {
-            let mut deps = v
-                .dependencies
-                .iter()
-                .map(|d| index(*d))
-                .collect::<Result<Vec<_>, _>>()?;
-            deps.sort_unstable();
             outputs.push(Unknown {
                 index: idx,
-                dependencies: Some(deps),
+                dependencies: Some(indices(def, v.dependencies)?),
             });
         }
+        if v.derivative.is_some() {
+            derivatives.push(Unknown {
+                index: idx,
+                dependencies: Some(indices(def, v.dependencies)?),
+            });
+        }
+        let is_continuous = v.derivative.is_some() || states.contains(&v.value_reference);
+        if is_continuous {
+            continuous.push(idx);
+        }
+        let calculated = matches!(v.initial, Some(Initial::Approx | Initial::Calculated));
         let initial_unknown = match v.causality {
-            Causality::Output => matches!(v.initial, Some(Initial::Approx | Initial::Calculated)),
+            Causality::Output => calculated,
             Causality::CalculatedParameter => true,
-            _ => false,
+            _ => is_continuous && calculated,
         };
         if initial_unknown {
             initial_unknowns.push(Unknown {
@@ -223,6 +270,8 @@ fn model_structure(def: &ModelDefinition) -> Result<ModelStructure, TableError> 
     }
     Ok(ModelStructure {
         outputs,
+        derivatives,
+        continuous,
         initial_unknowns,
     })
 }
@@ -250,6 +299,18 @@ impl ModelDescription {
                 provides_directional_derivative: false,
                 can_not_use_memory_management_functions: true,
             },
+            model_exchange: def
+                .variables
+                .iter()
+                .any(|v| v.derivative.is_some())
+                .then(|| ModelExchange {
+                    model_identifier: i.model_identifier.into(),
+                    completed_integrator_step_not_needed: true,
+                    can_get_and_set_fmu_state: true,
+                    can_serialize_fmu_state: true,
+                    provides_directional_derivative: false,
+                    can_not_use_memory_management_functions: true,
+                }),
             units: def
                 .units
                 .iter()
@@ -270,7 +331,11 @@ impl ModelDescription {
                 stop_time: i.default_experiment.stop_time,
                 step_size: i.default_experiment.step_size,
             },
-            variables: def.variables.iter().map(scalar_variable).collect(),
+            variables: def
+                .variables
+                .iter()
+                .map(|v| scalar_variable(def, v))
+                .collect(),
             model_structure: model_structure(def)?,
             arrays: def.arrays.to_vec(),
         })

@@ -37,8 +37,8 @@ pub enum TableError {
     /// `initial` is given where the standard forbids it (inputs, independent).
     #[error("variable {0} must not have an initial attribute")]
     UnexpectedInitial(&'static str),
-    /// A dependency that is not an input of the table.
-    #[error("dependency on value reference {vr}, which is not an input")]
+    /// A dependency that is neither an input nor a continuous state of the table.
+    #[error("dependency on value reference {vr}, which is not an input or a continuous state")]
     UnknownDependency {
         /// The reference.
         vr: u32,
@@ -58,10 +58,14 @@ pub enum TableError {
     /// Continuous variability on a non-Real variable.
     #[error("variable {0}: only Real variables can be continuous")]
     ContinuousNonReal(&'static str),
+    /// A state derivative that is not a continuous Real, or whose state is not one.
+    #[error("variable {0}: a derivative and its state must be continuous Reals of the table")]
+    InvalidDerivative(&'static str),
 }
 
 /// Check `def`: unique value references and names, declared units, start values where required
-/// and only there, `initial` only where allowed, dependencies on inputs only.
+/// and only there, `initial` only where allowed, dependencies on inputs and continuous states
+/// only, state derivatives of continuous Real states.
 pub fn validate(def: &ModelDefinition) -> Result<(), TableError> {
     let mut names = HashSet::new();
     for (k, v) in def.variables.iter().enumerate() {
@@ -106,11 +110,21 @@ pub fn validate(def: &ModelDefinition) -> Result<(), TableError> {
             return Err(TableError::UnexpectedStart(v.name));
         }
         for d in v.dependencies {
+            let is_state = def.variables.iter().any(|w| w.derivative == Some(*d));
             let ok = def
                 .variable(*d)
-                .is_some_and(|w| w.causality == Causality::Input);
+                .is_some_and(|w| w.causality == Causality::Input || is_state);
             if !ok {
                 return Err(TableError::UnknownDependency { vr: *d });
+            }
+        }
+        if let Some(state) = v.derivative {
+            let continuous_real = |w: &fmu_core::Variable| {
+                w.variability == Variability::Continuous && matches!(w.kind, Kind::Real { .. })
+            };
+            let ok = continuous_real(v) && def.variable(state).is_some_and(continuous_real);
+            if !ok {
+                return Err(TableError::InvalidDerivative(v.name));
             }
         }
     }

@@ -85,6 +85,7 @@ impl ModelDescription {
             root.push_attribute((k, v));
         }
         start(w, root)?;
+        self.write_model_exchange(w)?;
         self.write_co_simulation(w)?;
         self.write_units(w)?;
         start(w, BytesStart::new("LogCategories"))?;
@@ -112,9 +113,34 @@ impl ModelDescription {
         end(w, "ModelVariables")?;
         start(w, BytesStart::new("ModelStructure"))?;
         unknowns(w, "Outputs", &self.model_structure.outputs)?;
+        unknowns(w, "Derivatives", &self.model_structure.derivatives)?;
         unknowns(w, "InitialUnknowns", &self.model_structure.initial_unknowns)?;
         end(w, "ModelStructure")?;
         end(w, "fmiModelDescription")
+    }
+
+    /// `<ModelExchange>` (before `<CoSimulation>`, the schema's order), when declared.
+    fn write_model_exchange(&self, w: &mut W) -> io::Result<()> {
+        let Some(m) = &self.model_exchange else {
+            return Ok(());
+        };
+        let mut me = BytesStart::new("ModelExchange");
+        me.push_attribute(("modelIdentifier", m.model_identifier.as_str()));
+        me.push_attribute((
+            "completedIntegratorStepNotNeeded",
+            b(m.completed_integrator_step_not_needed),
+        ));
+        me.push_attribute(("canGetAndSetFMUstate", b(m.can_get_and_set_fmu_state)));
+        me.push_attribute(("canSerializeFMUstate", b(m.can_serialize_fmu_state)));
+        me.push_attribute((
+            "providesDirectionalDerivative",
+            b(m.provides_directional_derivative),
+        ));
+        me.push_attribute((
+            "canNotUseMemoryManagementFunctions",
+            b(m.can_not_use_memory_management_functions),
+        ));
+        empty(w, me)
     }
 
     fn write_co_simulation(&self, w: &mut W) -> io::Result<()> {
@@ -184,7 +210,11 @@ fn write_variable(w: &mut W, v: &crate::ScalarVariable) -> io::Result<()> {
         sv.push_attribute(("initial", i));
     }
     start(w, sv)?;
-    empty(w, type_element(&v.typed))?;
+    let mut typed = type_element(&v.typed);
+    if let Some(d) = v.derivative {
+        typed.push_attribute(("derivative", d.to_string().as_str()));
+    }
+    empty(w, typed)?;
     end(w, "ScalarVariable")
 }
 

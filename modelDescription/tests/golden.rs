@@ -28,6 +28,7 @@ const fn v(
         initial,
         kind,
         dependencies,
+        derivative: None,
     }
 }
 

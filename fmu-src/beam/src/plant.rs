@@ -309,8 +309,11 @@ impl Plant {
     }
 
     /// Modal acceleration `eta_n'' = -Gamma_n f'' - 2 zeta omega_n eta_n' - omega_n^2 eta_n`.
+    /// `accel` is the cart acceleration `f''` in m/s^2; mode `n` counts from 0 (`< modes()`).
+    /// The right-hand side of the modal equations the Model Exchange interface hands to the
+    /// importer's integrator.
     #[inline]
-    fn eta_ddot(&self, n: usize, state: &ModalState, accel: f64) -> f64 {
+    pub fn eta_ddot(&self, n: usize, state: &ModalState, accel: f64) -> f64 {
         let w = self.omega[n];
         -self.gamma[n] * accel
             - 2.0 * self.config.damping * w * state.eta_dot[n]

@@ -181,6 +181,29 @@ pub enum CallError {
         /// The array's value reference.
         array_vr: u32,
     },
+    /// Model Exchange: an array of continuous states, derivatives, nominals or event
+    /// indicators whose length differs from the model's (the modelDescription's count).
+    #[error("{function}: {given} values given, the model has {expected}")]
+    StateCount {
+        /// The C function.
+        function: &'static str,
+        /// The length given.
+        given: usize,
+        /// The model's count.
+        expected: usize,
+    },
+    /// Model Exchange: `fmi2SetTime` with a time that is not finite or before the start time.
+    #[error(
+        "time {time} s is not finite or before the start time {start} s (stop time {stop:?} s)"
+    )]
+    Time {
+        /// The time given, s.
+        time: f64,
+        /// The start time, s.
+        start: f64,
+        /// The stop time when defined, s.
+        stop: Option<f64>,
+    },
     /// The model refused a value or failed.
     #[error(transparent)]
     Model(#[from] ModelError),

@@ -109,6 +109,12 @@ pub fn digest(def: &ModelDefinition) -> [u8; 32] {
         for d in v.dependencies {
             e.i64((*d).into());
         }
+        // Hashed only when set, so the GUID of a table without states is what it was before
+        // Model Exchange existed.
+        if let Some(state) = v.derivative {
+            e.str("derivative");
+            e.i64(state.into());
+        }
     }
     // Arrays are hashed only when there are any, so the GUID of a table without arrays is what
     // it was before arrays existed.

@@ -8,8 +8,8 @@ use crate::codec::{Reader, Writer};
 use crate::envelope;
 use crate::error::CallError;
 use crate::logger::Logger;
-use crate::model::{Experiment, Model, ModelError, Notes};
-use crate::state_machine::{settable, Function, State};
+use crate::model::{EventUpdate, Experiment, Model, ModelError, Notes};
+use crate::state_machine::{settable, Function, Interface, State};
 use crate::status::Status;
 use crate::table::Access;
 use crate::variables::{Causality, Kind, VarType, Variable};
@@ -100,7 +100,11 @@ impl Clock {
         }
         let consistent = match state {
             State::Instantiated | State::InitializationMode => !initialized && time == start_time,
-            State::StepComplete | State::StepFailed | State::Terminated => initialized,
+            State::StepComplete
+            | State::StepFailed
+            | State::Terminated
+            | State::EventMode
+            | State::ContinuousTimeMode => initialized,
             _ => true,
         };
         if !consistent {
@@ -152,6 +156,11 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
     /// `(value reference, table row)`, sorted by value reference.
     index: Vec<(u32, usize)>,
+    /// The interface the instance was created for.
+    interface: Interface,
+    /// Model Exchange: `(state row, derivative row)` of each continuous state, in the order
+    /// of the table's derivative rows (the state vector's order).
+    states: Vec<(usize, usize)>,
     /// In Initialization Mode: the model as exit of initialization would make it from the
     /// parameters set so far, built when an initial unknown is read and dropped by every setter
     /// (exit of initialization then takes it instead of building again).
@@ -231,9 +240,29 @@ fn apply(logger: &Logger, status: &mut Status, r: Result<(), ModelError>) -> Res
     }
 }
 
+/// `(state row, derivative row)` of each continuous state of `M`'s table, in the order of the
+/// derivative rows.
+pub fn continuous_states<M: Model>() -> Vec<(usize, usize)> {
+    let vars = M::DEFINITION.variables;
+    vars.iter()
+        .enumerate()
+        .filter_map(|(d, v)| {
+            let state = v.derivative?;
+            vars.iter()
+                .position(|w| w.value_reference == state)
+                .map(|s| (s, d))
+        })
+        .collect()
+}
+
 impl<M: Model> Instance<M> {
-    /// A fresh instance (state [`State::Instantiated`], defaults everywhere).
+    /// A fresh Co-Simulation instance (state [`State::Instantiated`], defaults everywhere).
     pub fn new(logger: Logger, guid: String) -> Self {
+        Self::new_for(Interface::CoSimulation, logger, guid)
+    }
+
+    /// A fresh instance of `interface`.
+    pub fn new_for(interface: Interface, logger: Logger, guid: String) -> Self {
         let mut index: Vec<(u32, usize)> = M::DEFINITION
             .variables
             .iter()
@@ -248,8 +277,20 @@ impl<M: Model> Instance<M> {
             logger,
             strings: Vec::new(),
             index,
+            interface,
+            states: continuous_states::<M>(),
             preview: RefCell::new(None),
         }
+    }
+
+    /// The interface the instance was created for.
+    pub fn interface(&self) -> Interface {
+        self.interface
+    }
+
+    /// Number of continuous states (Model Exchange; the table's derivative rows).
+    pub fn state_count(&self) -> usize {
+        self.states.len()
     }
 
     /// The state-machine state.
@@ -359,7 +400,7 @@ impl<M: Model> Instance<M> {
 
     /// Apply the transition of a successful call of `f`.
     fn advance(&mut self, f: Function) {
-        if let Some(s) = f.next_state() {
+        if let Some(s) = f.next_state_in(self.interface) {
             self.clock.state = s;
         }
     }
@@ -398,6 +439,9 @@ impl<M: Model> Instance<M> {
                 notes
             }
         };
+        if self.interface == Interface::ModelExchange {
+            self.model.check_model_exchange()?;
+        }
         self.check_outputs_finite()?;
         self.clock.initialized = true;
         self.advance(Function::ExitInitializationMode);
@@ -709,6 +753,109 @@ impl<M: Model> Instance<M> {
         Ok(self.report(&notes))
     }
 
+    fn check_count(function: &'static str, given: usize, expected: usize) -> Result<(), CallError> {
+        if given == expected {
+            Ok(())
+        } else {
+            Err(CallError::StateCount {
+                function,
+                given,
+                expected,
+            })
+        }
+    }
+
+    /// `fmi2SetTime`: finite and not before the start time (within [`TIME_TOL`]); the model
+    /// evaluates at `t` from now on. A time past the stop time is taken: an integrator may
+    /// evaluate the derivatives beyond the point it interpolates its output at.
+    pub fn set_time(&mut self, t: f64) -> Result<(), CallError> {
+        let (start, stop) = (self.clock.start_time, self.clock.stop_time);
+        if !(t.is_finite() && t >= start - TIME_TOL * (1.0 + start.abs())) {
+            return Err(CallError::Time {
+                time: t,
+                start,
+                stop,
+            });
+        }
+        self.model.set_time(t)?;
+        self.clock.time = t;
+        Ok(())
+    }
+
+    /// `fmi2SetContinuousStates`: the declared count, every value finite.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), CallError> {
+        Self::check_count("fmi2SetContinuousStates", x.len(), self.states.len())?;
+        for (k, v) in x.iter().enumerate() {
+            if !v.is_finite() {
+                let name = M::DEFINITION.variables[self.states[k].0].name;
+                return Err(CallError::NotFinite { name, value: *v });
+            }
+        }
+        Ok(self.model.set_continuous_states(x)?)
+    }
+
+    /// `fmi2GetContinuousStates`: the values of the state variables (in Initialization Mode
+    /// those exit of initialization would give, like every initial unknown).
+    pub fn get_continuous_states(&self, out: &mut [f64]) -> Result<(), CallError> {
+        Self::check_count("fmi2GetContinuousStates", out.len(), self.states.len())?;
+        let rows: Vec<usize> = self.states.iter().map(|s| s.0).collect();
+        self.read_rows(&rows, out)
+    }
+
+    /// `fmi2GetDerivatives`: the values of the derivative variables.
+    pub fn get_derivatives(&self, out: &mut [f64]) -> Result<(), CallError> {
+        Self::check_count("fmi2GetDerivatives", out.len(), self.states.len())?;
+        let rows: Vec<usize> = self.states.iter().map(|s| s.1).collect();
+        self.read_rows(&rows, out)
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates`.
+    pub fn get_nominals(&self, out: &mut [f64]) -> Result<(), CallError> {
+        Self::check_count(
+            "fmi2GetNominalsOfContinuousStates",
+            out.len(),
+            self.states.len(),
+        )?;
+        self.model.nominals_of_continuous_states(out);
+        Ok(())
+    }
+
+    /// `fmi2GetEventIndicators`: the models have none (time events only).
+    pub fn get_event_indicators(&self, out: &mut [f64]) -> Result<(), CallError> {
+        Self::check_count("fmi2GetEventIndicators", out.len(), 0)
+    }
+
+    /// The Real values of table rows `rows` into `out`, each finite.
+    fn read_rows(&self, rows: &[usize], out: &mut [f64]) -> Result<(), CallError> {
+        for (row, o) in rows.iter().zip(out.iter_mut()) {
+            let v = &M::DEFINITION.variables[*row];
+            let Access::Real(a) = &M::ACCESS[*row] else {
+                unreachable!("state rows are Reals (checked by the modelDescription validation)")
+            };
+            *o = finite(v, self.read(v, a.get)?)?;
+        }
+        Ok(())
+    }
+
+    /// `fmi2EnterEventMode`.
+    pub fn enter_event_mode(&mut self) -> Result<(), CallError> {
+        self.advance(Function::EnterEventMode);
+        Ok(())
+    }
+
+    /// `fmi2NewDiscreteStates`: the model's event update at the current time.
+    pub fn new_discrete_states(&mut self) -> Result<(EventUpdate, Status), CallError> {
+        let mut notes = Notes::new();
+        let update = self.model.event_update(self.clock.time, &mut notes)?;
+        Ok((update, self.report(&notes)))
+    }
+
+    /// `fmi2EnterContinuousTimeMode`.
+    pub fn enter_continuous_time_mode(&mut self) -> Result<(), CallError> {
+        self.advance(Function::EnterContinuousTimeMode);
+        Ok(())
+    }
+
     /// `GetFMUstate`: a new snapshot, or `into` overwritten in place.
     pub fn get_fmu_state(&self, into: Option<&mut Snapshot<M>>) -> Option<Snapshot<M>> {
         let snap = Snapshot {
@@ -767,12 +914,25 @@ impl<M: Model> Instance<M> {
         let body = envelope::open(&self.guid, bytes)?;
         let mut r = Reader::new(body);
         let clock = Clock::decode(&mut r)?;
+        let foreign = match self.interface {
+            Interface::CoSimulation => clock.state.is_model_exchange_only(),
+            Interface::ModelExchange => clock.state.is_co_simulation_only(),
+        };
+        if foreign {
+            return Err(CallError::Model(ModelError::State(format!(
+                "state {:?} belongs to the other interface than this instance's ({:?})",
+                clock.state, self.interface
+            ))));
+        }
         let mut model = M::new();
         read_settable(&mut model, &mut r)?;
         let experiment = clock.experiment();
         let initialized = clock.initialized.then_some((&experiment, clock.time));
         model.restore_state(&mut r, initialized)?;
         r.finish()?;
+        if self.interface == Interface::ModelExchange && clock.initialized {
+            model.check_model_exchange()?;
+        }
         if let Some((name, value)) = first_non_finite(&model)? {
             return Err(CallError::Model(ModelError::State(format!(
                 "the state gives {name} = {value}"

@@ -31,8 +31,8 @@ pub use error::CallError;
 pub use input::TaylorInput;
 pub use instance::{Clock, Instance, Snapshot};
 pub use logger::{Category, Logger, Sink};
-pub use model::{Experiment, Model, ModelError};
-pub use state_machine::{Function, State};
+pub use model::{EventUpdate, Experiment, Model, ModelError};
+pub use state_machine::{Function, Interface, State};
 pub use status::Status;
 pub use table::{Access, BooleanAccess, IntegerAccess, RealAccess, StringAccess};
 pub use variables::{

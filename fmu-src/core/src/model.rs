@@ -133,6 +133,18 @@ impl Notes {
     }
 }
 
+/// What a Model Exchange event update did (`fmi2NewDiscreteStates`, FMI 2.0 standard section
+/// 3.2.2): one update settles every event of the current time (no further iteration needed).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EventUpdate {
+    /// The next time event, s (`None`: none known).
+    pub next_event_time: Option<f64>,
+    /// The update changed the continuous states (the importer must read them again).
+    pub values_of_continuous_states_changed: bool,
+    /// The model asks to stop the simulation.
+    pub terminate_simulation: bool,
+}
+
 /// A simulation model behind the layer.
 ///
 /// The table ([`Model::DEFINITION`]`.variables` and [`Model::ACCESS`], same order) holds every
@@ -190,4 +202,40 @@ pub trait Model: Clone + Send + 'static {
         r: &mut Reader<'_>,
         initialized: Option<(&Experiment, f64)>,
     ) -> Result<(), ModelError>;
+
+    // Model Exchange: optional. A model offers it by declaring continuous states in its table
+    // (rows with a `derivative`, whose getters give the derivatives; the state vector is the
+    // values of the variables they are derivatives of, in that order) and overriding the
+    // methods below; the defaults refuse.
+
+    /// After [`Model::exit_initialization`] of a Model Exchange instance: refuse what Model
+    /// Exchange cannot run (e.g. more modes than the declared states), naming the parameter.
+    fn check_model_exchange(&self) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    /// `fmi2SetTime`: evaluate at time `t` (s, finite, within the experiment) from now on. The
+    /// importer may go back in time within its integration step.
+    fn set_time(&mut self, t: f64) -> Result<(), ModelError> {
+        let _ = t;
+        Err(ModelError::NotProvided("Model Exchange".into()))
+    }
+
+    /// `fmi2SetContinuousStates`: `x` (finite, the declared count) in the table's order.
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
+        let _ = x;
+        Err(ModelError::NotProvided("Model Exchange".into()))
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates`: a typical magnitude of each state (default 1).
+    fn nominals_of_continuous_states(&self, out: &mut [f64]) {
+        out.fill(1.0);
+    }
+
+    /// `fmi2NewDiscreteStates` at time `t` (s): handle the events of `t` (time events, discrete
+    /// inputs set in Event Mode) and tell the next time event.
+    fn event_update(&mut self, t: f64, notes: &mut Notes) -> Result<EventUpdate, ModelError> {
+        let _ = (t, notes);
+        Ok(EventUpdate::default())
+    }
 }

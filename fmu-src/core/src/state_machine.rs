@@ -1,4 +1,7 @@
-//! The FMI 2.0 co-simulation instance state machine as data (standard section 4.2.4).
+//! The FMI 2.0 instance state machines as data: Co-Simulation (standard section 4.2.4) and
+//! Model Exchange (section 3.2.3), in one set of states of which an instance of either
+//! interface enters only its own (the states both have, and [`State::EventMode`] and
+//! [`State::ContinuousTimeMode`] for Model Exchange; the step states for Co-Simulation).
 //!
 //! Each [`State`] is one bit; each [`Function`] has a mask of the states in which it may be
 //! called, as Reference-FMUs' `MASK_fmi2DoStep`. The layer checks the mask before anything else
@@ -12,7 +15,16 @@
 //! references, NaN, illegal call sequence) return `fmi2Error` without changing the state: the
 //! instance is unaffected by a call it refused.
 
-/// The states of a co-simulation slave.
+/// Which FMI 2.0 interface an instance was created for (`fmi2Instantiate`'s `fmuType`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Interface {
+    /// Co-Simulation: the FMU steps itself (`fmi2DoStep`).
+    CoSimulation,
+    /// Model Exchange: the importer integrates the continuous states.
+    ModelExchange,
+}
+
+/// The states of an instance (Co-Simulation slave or Model Exchange model).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[repr(u32)]
 pub enum State {
@@ -32,6 +44,11 @@ pub enum State {
     Terminated = 1 << 6,
     /// After `fmi2Error` from the model or a caught panic.
     Error = 1 << 7,
+    /// Model Exchange: after exit of initialization or `fmi2EnterEventMode` (time events,
+    /// discrete inputs, `fmi2NewDiscreteStates`).
+    EventMode = 1 << 8,
+    /// Model Exchange: after `fmi2EnterContinuousTimeMode` (the importer integrates).
+    ContinuousTimeMode = 1 << 9,
 }
 
 impl State {
@@ -40,8 +57,21 @@ impl State {
         self as u32
     }
 
+    /// True for the states only a Model Exchange instance enters.
+    pub const fn is_model_exchange_only(self) -> bool {
+        matches!(self, State::EventMode | State::ContinuousTimeMode)
+    }
+
+    /// True for the states only a Co-Simulation instance enters.
+    pub const fn is_co_simulation_only(self) -> bool {
+        matches!(
+            self,
+            State::StepComplete | State::StepInProgress | State::StepFailed | State::StepCanceled
+        )
+    }
+
     /// Every state, in declaration order.
-    pub const ALL: [State; 8] = [
+    pub const ALL: [State; 10] = [
         State::Instantiated,
         State::InitializationMode,
         State::StepComplete,
@@ -50,6 +80,8 @@ impl State {
         State::StepCanceled,
         State::Terminated,
         State::Error,
+        State::EventMode,
+        State::ContinuousTimeMode,
     ];
 }
 
@@ -61,8 +93,10 @@ const FAIL: u32 = State::StepFailed.bit();
 const CANC: u32 = State::StepCanceled.bit();
 const TERM: u32 = State::Terminated.bit();
 const ERR: u32 = State::Error.bit();
+const EVT: u32 = State::EventMode.bit();
+const CONT: u32 = State::ContinuousTimeMode.bit();
 
-/// The instance-taking functions of the FMI 2.0 co-simulation API.
+/// The instance-taking functions of the FMI 2.0 API (Co-Simulation and Model Exchange).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Function {
     /// `fmi2SetDebugLogging`
@@ -98,28 +132,54 @@ pub enum Function {
     /// `fmi2GetStatus`, `fmi2GetRealStatus`, `fmi2GetIntegerStatus`, `fmi2GetBooleanStatus`,
     /// `fmi2GetStringStatus`
     GetStatus,
+    /// `fmi2SetTime` (Model Exchange)
+    SetTime,
+    /// `fmi2SetContinuousStates` (Model Exchange)
+    SetContinuousStates,
+    /// `fmi2EnterEventMode` (Model Exchange)
+    EnterEventMode,
+    /// `fmi2NewDiscreteStates` (Model Exchange)
+    NewDiscreteStates,
+    /// `fmi2EnterContinuousTimeMode` (Model Exchange)
+    EnterContinuousTimeMode,
+    /// `fmi2CompletedIntegratorStep` (Model Exchange)
+    CompletedIntegratorStep,
+    /// `fmi2GetContinuousStates`, `fmi2GetEventIndicators` (Model Exchange)
+    GetContinuousStates,
+    /// `fmi2GetDerivatives` (Model Exchange)
+    GetDerivatives,
+    /// `fmi2GetNominalsOfContinuousStates` (Model Exchange)
+    GetNominals,
 }
 
 impl Function {
     /// The mask of states in which the function may be called.
     pub const fn mask(self) -> u32 {
         match self {
-            Function::SetDebugLogging => INST | INIT | DONE | PROG | FAIL | CANC | TERM | ERR,
+            Function::SetDebugLogging => {
+                INST | INIT | DONE | PROG | FAIL | CANC | TERM | ERR | EVT | CONT
+            }
             Function::FreeInstance | Function::Reset | Function::FmuState => {
-                INST | INIT | DONE | FAIL | CANC | TERM | ERR
+                INST | INIT | DONE | FAIL | CANC | TERM | ERR | EVT | CONT
             }
             Function::SetupExperiment | Function::EnterInitializationMode => INST,
             Function::ExitInitializationMode => INIT,
-            Function::Terminate => DONE | FAIL,
+            Function::Terminate => DONE | FAIL | EVT | CONT,
             Function::GetValue | Function::GetDirectionalDerivative => {
-                INIT | DONE | FAIL | CANC | TERM | ERR
+                INIT | DONE | FAIL | CANC | TERM | ERR | EVT | CONT
             }
-            Function::SetValue => INST | INIT | DONE,
+            Function::SetValue => INST | INIT | DONE | EVT | CONT,
             Function::SetRealInputDerivatives => INST | INIT | DONE,
             Function::GetRealOutputDerivatives => DONE | FAIL | CANC | TERM | ERR,
             Function::DoStep => DONE,
             Function::CancelStep => PROG,
             Function::GetStatus => DONE | PROG | FAIL | TERM,
+            Function::SetTime | Function::EnterEventMode => EVT | CONT,
+            Function::SetContinuousStates | Function::CompletedIntegratorStep => CONT,
+            Function::NewDiscreteStates | Function::EnterContinuousTimeMode => EVT,
+            Function::GetContinuousStates => INIT | EVT | CONT | TERM | ERR,
+            Function::GetDerivatives => EVT | CONT | TERM | ERR,
+            Function::GetNominals => INST | EVT | CONT | TERM | ERR,
         }
     }
 
@@ -128,13 +188,24 @@ impl Function {
         self.mask() & state.bit() != 0
     }
 
-    /// The state after a successful call (`None`: unchanged).
+    /// The state after a successful call of a Co-Simulation instance (`None`: unchanged).
     pub const fn next_state(self) -> Option<State> {
+        self.next_state_in(Interface::CoSimulation)
+    }
+
+    /// The state after a successful call of an instance of `interface` (`None`: unchanged):
+    /// exit of initialization leads to [`State::StepComplete`] or [`State::EventMode`].
+    pub const fn next_state_in(self, interface: Interface) -> Option<State> {
         match self {
             Function::EnterInitializationMode => Some(State::InitializationMode),
-            Function::ExitInitializationMode => Some(State::StepComplete),
+            Function::ExitInitializationMode => match interface {
+                Interface::CoSimulation => Some(State::StepComplete),
+                Interface::ModelExchange => Some(State::EventMode),
+            },
             Function::Terminate => Some(State::Terminated),
             Function::Reset => Some(State::Instantiated),
+            Function::EnterEventMode => Some(State::EventMode),
+            Function::EnterContinuousTimeMode => Some(State::ContinuousTimeMode),
             _ => None,
         }
     }
@@ -158,13 +229,24 @@ impl Function {
             Function::DoStep => "fmi2DoStep",
             Function::CancelStep => "fmi2CancelStep",
             Function::GetStatus => "fmi2GetXXXStatus",
+            Function::SetTime => "fmi2SetTime",
+            Function::SetContinuousStates => "fmi2SetContinuousStates",
+            Function::EnterEventMode => "fmi2EnterEventMode",
+            Function::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Function::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Function::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Function::GetContinuousStates => "fmi2GetContinuousStates",
+            Function::GetDerivatives => "fmi2GetDerivatives",
+            Function::GetNominals => "fmi2GetNominalsOfContinuousStates",
         }
     }
 }
 
-/// Which variables a setter may change in `state` (standard 4.2.4, conditions 2, 3 and 6):
-/// before and during initialization, parameters that are not constant and not `calculated`, and
-/// inputs; after initialization (`StepComplete`), tunable parameters and inputs.
+/// Which variables a setter may change in `state` (standard 4.2.4, conditions 2, 3 and 6, and
+/// 3.2.3 for Model Exchange): before and during initialization, parameters that are not
+/// constant and not `calculated`, and inputs; after initialization (`StepComplete`, Model
+/// Exchange's `EventMode`), tunable parameters and inputs; in Continuous-Time Mode, continuous
+/// inputs only.
 pub fn settable(
     state: State,
     causality: crate::Causality,
@@ -173,16 +255,21 @@ pub fn settable(
 ) -> bool {
     use crate::{Causality as C, Initial as I, Variability as V};
     match causality {
-        C::Input => matches!(
-            state,
-            State::Instantiated | State::InitializationMode | State::StepComplete
-        ),
+        C::Input => match state {
+            State::Instantiated
+            | State::InitializationMode
+            | State::StepComplete
+            | State::EventMode => true,
+            State::ContinuousTimeMode => variability == V::Continuous,
+            _ => false,
+        },
         C::Parameter => {
             let before_end_of_init =
                 matches!(state, State::Instantiated | State::InitializationMode)
                     && variability != V::Constant
                     && initial != Some(I::Calculated);
-            let tunable_after = state == State::StepComplete && variability == V::Tunable;
+            let tunable_after = matches!(state, State::StepComplete | State::EventMode)
+                && variability == V::Tunable;
             before_end_of_init || tunable_after
         }
         C::CalculatedParameter | C::Output | C::Local | C::Independent => false,
@@ -194,8 +281,8 @@ mod tests {
     use super::*;
     use crate::{Causality as C, Initial as I, Variability as V};
 
-    /// The standard's table (section 4.2.4), written out independently of the masks above:
-    /// for each function, the states in which it may be called.
+    /// The standard's tables (sections 4.2.4 and 3.2.3), written out independently of the
+    /// masks above: for each function, the states in which it may be called.
     fn expected(f: Function) -> &'static [State] {
         use State::*;
         match f {
@@ -208,6 +295,8 @@ mod tests {
                 StepCanceled,
                 Terminated,
                 Error,
+                EventMode,
+                ContinuousTimeMode,
             ],
             Function::FreeInstance | Function::Reset | Function::FmuState => &[
                 Instantiated,
@@ -217,10 +306,12 @@ mod tests {
                 StepCanceled,
                 Terminated,
                 Error,
+                EventMode,
+                ContinuousTimeMode,
             ],
             Function::SetupExperiment | Function::EnterInitializationMode => &[Instantiated],
             Function::ExitInitializationMode => &[InitializationMode],
-            Function::Terminate => &[StepComplete, StepFailed],
+            Function::Terminate => &[StepComplete, StepFailed, EventMode, ContinuousTimeMode],
             Function::GetValue | Function::GetDirectionalDerivative => &[
                 InitializationMode,
                 StepComplete,
@@ -228,20 +319,47 @@ mod tests {
                 StepCanceled,
                 Terminated,
                 Error,
+                EventMode,
+                ContinuousTimeMode,
             ],
-            Function::SetValue | Function::SetRealInputDerivatives => {
-                &[Instantiated, InitializationMode, StepComplete]
-            }
+            Function::SetValue => &[
+                Instantiated,
+                InitializationMode,
+                StepComplete,
+                EventMode,
+                ContinuousTimeMode,
+            ],
+            Function::SetRealInputDerivatives => &[Instantiated, InitializationMode, StepComplete],
             Function::GetRealOutputDerivatives => {
                 &[StepComplete, StepFailed, StepCanceled, Terminated, Error]
             }
             Function::DoStep => &[StepComplete],
             Function::CancelStep => &[StepInProgress],
             Function::GetStatus => &[StepComplete, StepInProgress, StepFailed, Terminated],
+            Function::SetTime | Function::EnterEventMode => &[EventMode, ContinuousTimeMode],
+            Function::SetContinuousStates | Function::CompletedIntegratorStep => {
+                &[ContinuousTimeMode]
+            }
+            Function::NewDiscreteStates | Function::EnterContinuousTimeMode => &[EventMode],
+            Function::GetContinuousStates => &[
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ],
+            Function::GetDerivatives => &[EventMode, ContinuousTimeMode, Terminated, Error],
+            Function::GetNominals => &[
+                Instantiated,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ],
         }
     }
 
-    const FUNCTIONS: [Function; 16] = [
+    const FUNCTIONS: [Function; 25] = [
         Function::SetDebugLogging,
         Function::FreeInstance,
         Function::SetupExperiment,
@@ -258,6 +376,15 @@ mod tests {
         Function::DoStep,
         Function::CancelStep,
         Function::GetStatus,
+        Function::SetTime,
+        Function::SetContinuousStates,
+        Function::EnterEventMode,
+        Function::NewDiscreteStates,
+        Function::EnterContinuousTimeMode,
+        Function::CompletedIntegratorStep,
+        Function::GetContinuousStates,
+        Function::GetDerivatives,
+        Function::GetNominals,
     ];
 
     #[test]
@@ -311,6 +438,41 @@ mod tests {
         assert!(!Function::ExitInitializationMode.allowed_in(State::Instantiated));
     }
 
+    /// The Model Exchange life cycle: exit of initialization leads to Event Mode, the CS step
+    /// is never allowed there.
+    #[test]
+    fn model_exchange_walk() {
+        let me = Interface::ModelExchange;
+        let mut s = State::Instantiated;
+        let walk = [
+            Function::EnterInitializationMode,
+            Function::ExitInitializationMode,
+            Function::NewDiscreteStates,
+            Function::EnterContinuousTimeMode,
+            Function::SetTime,
+            Function::SetContinuousStates,
+            Function::GetDerivatives,
+            Function::CompletedIntegratorStep,
+            Function::EnterEventMode,
+            Function::NewDiscreteStates,
+            Function::Terminate,
+        ];
+        for f in walk {
+            assert!(f.allowed_in(s), "{f:?} in {s:?}");
+            if let Some(n) = f.next_state_in(me) {
+                s = n;
+            }
+            assert!(!s.is_co_simulation_only(), "{f:?} led to {s:?}");
+        }
+        assert_eq!(s, State::Terminated);
+        for s in [State::EventMode, State::ContinuousTimeMode] {
+            assert!(!Function::DoStep.allowed_in(s));
+            assert!(!Function::SetRealInputDerivatives.allowed_in(s));
+        }
+        assert!(!Function::SetContinuousStates.allowed_in(State::EventMode));
+        assert!(!Function::NewDiscreteStates.allowed_in(State::ContinuousTimeMode));
+    }
+
     #[test]
     fn setter_rules_follow_causality_and_variability() {
         use State::*;
@@ -330,6 +492,13 @@ mod tests {
             (InitializationMode, output, false),
             (Instantiated, calc, false),
             (Error, input, false),
+            (EventMode, input, true),
+            (ContinuousTimeMode, input, true),
+            (ContinuousTimeMode, (C::Input, V::Discrete, None), false),
+            (EventMode, (C::Input, V::Discrete, None), true),
+            (EventMode, tunable, true),
+            (ContinuousTimeMode, tunable, false),
+            (EventMode, fixed, false),
         ];
         for (state, (c, v, i), ok) in cases {
             assert_eq!(settable(state, c, v, i), ok, "{state:?} {c:?} {v:?}");

@@ -213,8 +213,14 @@ pub struct Variable {
     pub kind: Kind,
     /// For outputs and calculated parameters: the value references of the inputs this variable
     /// depends on algebraically (written as `dependencies="i j .."` with the 1-based indices of the
-    /// XML). Empty means "depends on no input" and is written as `dependencies=""`.
+    /// XML). Empty means "depends on no input" and is written as `dependencies=""`. In a
+    /// model with continuous states (Model Exchange) it also names the states the output
+    /// depends on (they are knowns in Continuous-Time Mode).
     pub dependencies: &'static [u32],
+    /// For a state derivative: the value reference of the continuous state it is the time
+    /// derivative of (the XML `derivative` attribute; the rows with one, in table order, are
+    /// `<Derivatives>` and the order of the continuous-state vector of Model Exchange).
+    pub derivative: Option<u32>,
 }
 
 impl Variable {
@@ -239,6 +245,7 @@ impl Variable {
             initial: Some(Initial::Exact),
             kind,
             dependencies: &[],
+            derivative: None,
         }
     }
 
@@ -259,6 +266,7 @@ impl Variable {
             initial: None,
             kind: Kind::real(Some(start), Some(unit)),
             dependencies: &[],
+            derivative: None,
         }
     }
 
@@ -280,6 +288,7 @@ impl Variable {
             initial: Some(Initial::Calculated),
             kind: Kind::real(None, unit),
             dependencies,
+            derivative: None,
         }
     }
 
@@ -299,6 +308,46 @@ impl Variable {
             initial: Some(Initial::Calculated),
             kind: Kind::real(None, Some(unit)),
             dependencies: &[],
+            derivative: None,
+        }
+    }
+
+    /// A continuous Real local computed by the model (`initial = calculated`): a continuous
+    /// state of Model Exchange, or with [`Variable::derivative_of`] a state derivative.
+    pub const fn continuous_local(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        unit: Option<&'static str>,
+    ) -> Variable {
+        Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            kind: Kind::real(None, unit),
+            dependencies: &[],
+            derivative: None,
+        }
+    }
+
+    /// This variable with the dependencies `dependencies` (value references of inputs and
+    /// continuous states).
+    pub const fn depending(self, dependencies: &'static [u32]) -> Variable {
+        Variable {
+            dependencies,
+            ..self
+        }
+    }
+
+    /// This variable as the time derivative of the continuous state with value reference
+    /// `state`.
+    pub const fn derivative_of(self, state: u32) -> Variable {
+        Variable {
+            derivative: Some(state),
+            ..self
         }
     }
 }

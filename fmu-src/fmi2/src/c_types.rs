@@ -76,3 +76,21 @@ pub struct CallbackFunctions {
     /// Passed back to the logger; importers often pass NULL.
     pub component_environment: Fmi2ComponentEnvironment,
 }
+
+/// `fmi2EventInfo` (fmi2FunctionTypes.h), filled by `fmi2NewDiscreteStates`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct EventInfo {
+    /// `newDiscreteStatesNeeded`.
+    pub new_discrete_states_needed: Fmi2Boolean,
+    /// `terminateSimulation`.
+    pub terminate_simulation: Fmi2Boolean,
+    /// `nominalsOfContinuousStatesChanged`.
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    /// `valuesOfContinuousStatesChanged`.
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    /// `nextEventTimeDefined`.
+    pub next_event_time_defined: Fmi2Boolean,
+    /// `nextEventTime`, s.
+    pub next_event_time: Fmi2Real,
+}

@@ -1,6 +1,6 @@
 //! [`export_fmi2!`]: writes every FMI 2.0 entry point for a model type.
 
-/// Export the FMI 2.0 co-simulation API for a [`fmu_core::Model`] type from the calling cdylib.
+/// Export the FMI 2.0 Co-Simulation and Model Exchange API for a [`fmu_core::Model`] type from the calling cdylib.
 ///
 /// ```text
 /// fmi2::export_fmi2!(my_crate::MyModel);
@@ -335,6 +335,93 @@ macro_rules! export_fmi2 {
                 value: *mut Fmi2Boolean,
             ) -> Fmi2StatusInt {
                 unsafe { ffi::get_boolean_status::<$model>(c, kind, value) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Fmi2StatusInt {
+                unsafe { ffi::set_time::<$model>(c, time) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: Fmi2Component,
+                x: *const f64,
+                nx: usize,
+            ) -> Fmi2StatusInt {
+                unsafe { ffi::set_continuous_states::<$model>(c, x, nx) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2StatusInt {
+                unsafe { ffi::enter_event_mode::<$model>(c) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: Fmi2Component,
+                info: *mut EventInfo,
+            ) -> Fmi2StatusInt {
+                unsafe { ffi::new_discrete_states::<$model>(c, info) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(
+                c: Fmi2Component,
+            ) -> Fmi2StatusInt {
+                unsafe { ffi::enter_continuous_time_mode::<$model>(c) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: Fmi2Component,
+                no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
+                enter_event_mode: *mut Fmi2Boolean,
+                terminate_simulation: *mut Fmi2Boolean,
+            ) -> Fmi2StatusInt {
+                unsafe {
+                    ffi::completed_integrator_step::<$model>(
+                        c,
+                        no_set_fmu_state_prior_to_current_point,
+                        enter_event_mode,
+                        terminate_simulation,
+                    )
+                }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: Fmi2Component,
+                derivatives: *mut f64,
+                nx: usize,
+            ) -> Fmi2StatusInt {
+                unsafe { ffi::get_derivatives::<$model>(c, derivatives, nx) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: Fmi2Component,
+                indicators: *mut f64,
+                ni: usize,
+            ) -> Fmi2StatusInt {
+                unsafe { ffi::get_event_indicators::<$model>(c, indicators, ni) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: Fmi2Component,
+                x: *mut f64,
+                nx: usize,
+            ) -> Fmi2StatusInt {
+                unsafe { ffi::get_continuous_states::<$model>(c, x, nx) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: Fmi2Component,
+                x_nominal: *mut f64,
+                nx: usize,
+            ) -> Fmi2StatusInt {
+                unsafe { ffi::get_nominals_of_continuous_states::<$model>(c, x_nominal, nx) }
             }
 
             #[no_mangle]

@@ -15,8 +15,11 @@
 
 use std::ffi::{c_char, c_int, CStr};
 
+use fmu_core::instance::continuous_states;
 use fmu_core::panic::catch;
-use fmu_core::{CallError, Category, Function, Instance, Logger, Model, Snapshot, Status};
+use fmu_core::{
+    CallError, Category, Function, Instance, Interface, Logger, Model, Snapshot, Status,
+};
 
 use crate::c_types::*;
 use crate::logger::CallbackSink;
@@ -146,17 +149,21 @@ pub unsafe fn instantiate<M: Model>(
         };
         let sink = CallbackSink::new(functions.logger, functions.component_environment, &name);
         let logger = Logger::new(Box::new(sink), logging_on != FMI2_FALSE);
-        if fmu_type != FMI2_CO_SIMULATION {
-            let what = if fmu_type == FMI2_MODEL_EXCHANGE {
-                "Model Exchange".to_owned()
-            } else {
-                format!("unknown fmuType {fmu_type}")
-            };
-            logger.error(&format!(
-                "fmi2Instantiate: {what} is not supported; this FMU is Co-Simulation only"
-            ));
-            return std::ptr::null_mut();
-        }
+        let interface = match fmu_type {
+            FMI2_CO_SIMULATION => Interface::CoSimulation,
+            FMI2_MODEL_EXCHANGE if !continuous_states::<M>().is_empty() => Interface::ModelExchange,
+            FMI2_MODEL_EXCHANGE => {
+                logger.error(
+                    "fmi2Instantiate: Model Exchange is not supported; this FMU is \
+                     Co-Simulation only",
+                );
+                return std::ptr::null_mut();
+            }
+            other => {
+                logger.error(&format!("fmi2Instantiate: unknown fmuType {other}"));
+                return std::ptr::null_mut();
+            }
+        };
         let expected = M::DEFINITION.guid();
         // SAFETY: NULL checked inside; NUL-terminated by contract.
         match unsafe { c_str(fmu_guid, "fmuGUID") } {
@@ -173,7 +180,7 @@ pub unsafe fn instantiate<M: Model>(
                 return std::ptr::null_mut();
             }
         }
-        let inst = Box::new(Instance::<M>::new(logger, expected));
+        let inst = Box::new(Instance::<M>::new_for(interface, logger, expected));
         Box::into_raw(inst).cast()
     });
     result.unwrap_or(std::ptr::null_mut())
@@ -733,4 +740,201 @@ pub unsafe fn get_string_status<M: Model>(
             kind,
         })
     })
+}
+
+/// `fmi2SetTime`.
+pub unsafe fn set_time<M: Model>(c: Fmi2Component, time: f64) -> Fmi2StatusInt {
+    guard::<M>(c, "fmi2SetTime", Function::SetTime, |inst| {
+        inst.set_time(time).map(|_| Status::Ok)
+    })
+}
+
+/// `fmi2SetContinuousStates`.
+pub unsafe fn set_continuous_states<M: Model>(
+    c: Fmi2Component,
+    x: *const f64,
+    nx: usize,
+) -> Fmi2StatusInt {
+    guard::<M>(
+        c,
+        "fmi2SetContinuousStates",
+        Function::SetContinuousStates,
+        |inst| {
+            // SAFETY: valid for nx elements by contract.
+            let x = unsafe { slice(x, nx, "x")? };
+            inst.set_continuous_states(x).map(|_| Status::Ok)
+        },
+    )
+}
+
+/// `fmi2EnterEventMode`.
+pub unsafe fn enter_event_mode<M: Model>(c: Fmi2Component) -> Fmi2StatusInt {
+    guard::<M>(c, "fmi2EnterEventMode", Function::EnterEventMode, |inst| {
+        inst.enter_event_mode().map(|_| Status::Ok)
+    })
+}
+
+/// `fmi2NewDiscreteStates`: one update settles the events of the current time
+/// (`newDiscreteStatesNeeded` is false).
+pub unsafe fn new_discrete_states<M: Model>(
+    c: Fmi2Component,
+    info: *mut EventInfo,
+) -> Fmi2StatusInt {
+    guard::<M>(
+        c,
+        "fmi2NewDiscreteStates",
+        Function::NewDiscreteStates,
+        |inst| {
+            if info.is_null() {
+                return Err(CallError::NullPointer("fmi2eventInfo"));
+            }
+            let (update, status) = inst.new_discrete_states()?;
+            let flag = |b: bool| if b { FMI2_TRUE } else { FMI2_FALSE };
+            // SAFETY: non-null and writable by contract.
+            unsafe {
+                *info = EventInfo {
+                    new_discrete_states_needed: FMI2_FALSE,
+                    terminate_simulation: flag(update.terminate_simulation),
+                    nominals_of_continuous_states_changed: FMI2_FALSE,
+                    values_of_continuous_states_changed: flag(
+                        update.values_of_continuous_states_changed,
+                    ),
+                    next_event_time_defined: flag(update.next_event_time.is_some()),
+                    next_event_time: update.next_event_time.unwrap_or(0.0),
+                }
+            };
+            Ok(status)
+        },
+    )
+}
+
+/// `fmi2EnterContinuousTimeMode`.
+pub unsafe fn enter_continuous_time_mode<M: Model>(c: Fmi2Component) -> Fmi2StatusInt {
+    guard::<M>(
+        c,
+        "fmi2EnterContinuousTimeMode",
+        Function::EnterContinuousTimeMode,
+        |inst| inst.enter_continuous_time_mode().map(|_| Status::Ok),
+    )
+}
+
+/// `fmi2CompletedIntegratorStep`: no step event, no termination
+/// (`completedIntegratorStepNotNeeded`).
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: Fmi2Component,
+    _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
+    enter_event_mode: *mut Fmi2Boolean,
+    terminate_simulation: *mut Fmi2Boolean,
+) -> Fmi2StatusInt {
+    guard::<M>(
+        c,
+        "fmi2CompletedIntegratorStep",
+        Function::CompletedIntegratorStep,
+        |_| {
+            if enter_event_mode.is_null() {
+                return Err(CallError::NullPointer("enterEventMode"));
+            }
+            if terminate_simulation.is_null() {
+                return Err(CallError::NullPointer("terminateSimulation"));
+            }
+            // SAFETY: non-null and writable by contract.
+            unsafe {
+                *enter_event_mode = FMI2_FALSE;
+                *terminate_simulation = FMI2_FALSE;
+            }
+            Ok(Status::Ok)
+        },
+    )
+}
+
+/// The body of the four getters of an array of the model's length: `nx` values into `out`.
+unsafe fn get_array<M: Model>(
+    c: Fmi2Component,
+    name: &'static str,
+    f: Function,
+    out: *mut f64,
+    n: usize,
+    get: fn(&Instance<M>, &mut [f64]) -> Result<(), CallError>,
+) -> Fmi2StatusInt {
+    guard::<M>(c, name, f, |inst| {
+        // SAFETY: valid for n elements by contract.
+        let out = unsafe { slice_mut(out, n, "value array")? };
+        get(inst, out).map(|_| Status::Ok)
+    })
+}
+
+/// `fmi2GetDerivatives`.
+pub unsafe fn get_derivatives<M: Model>(
+    c: Fmi2Component,
+    derivatives: *mut f64,
+    nx: usize,
+) -> Fmi2StatusInt {
+    // SAFETY: the contract of this function.
+    unsafe {
+        get_array::<M>(
+            c,
+            "fmi2GetDerivatives",
+            Function::GetDerivatives,
+            derivatives,
+            nx,
+            Instance::get_derivatives,
+        )
+    }
+}
+
+/// `fmi2GetEventIndicators` (the models have none: `ni` must be 0).
+pub unsafe fn get_event_indicators<M: Model>(
+    c: Fmi2Component,
+    indicators: *mut f64,
+    ni: usize,
+) -> Fmi2StatusInt {
+    // SAFETY: the contract of this function.
+    unsafe {
+        get_array::<M>(
+            c,
+            "fmi2GetEventIndicators",
+            Function::GetContinuousStates,
+            indicators,
+            ni,
+            Instance::get_event_indicators,
+        )
+    }
+}
+
+/// `fmi2GetContinuousStates`.
+pub unsafe fn get_continuous_states<M: Model>(
+    c: Fmi2Component,
+    x: *mut f64,
+    nx: usize,
+) -> Fmi2StatusInt {
+    // SAFETY: the contract of this function.
+    unsafe {
+        get_array::<M>(
+            c,
+            "fmi2GetContinuousStates",
+            Function::GetContinuousStates,
+            x,
+            nx,
+            Instance::get_continuous_states,
+        )
+    }
+}
+
+/// `fmi2GetNominalsOfContinuousStates`.
+pub unsafe fn get_nominals_of_continuous_states<M: Model>(
+    c: Fmi2Component,
+    x_nominal: *mut f64,
+    nx: usize,
+) -> Fmi2StatusInt {
+    // SAFETY: the contract of this function.
+    unsafe {
+        get_array::<M>(
+            c,
+            "fmi2GetNominalsOfContinuousStates",
+            Function::GetNominals,
+            x_nominal,
+            nx,
+            Instance::get_nominals,
+        )
+    }
 }

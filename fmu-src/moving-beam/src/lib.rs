@@ -18,12 +18,12 @@ pub mod variables;
 use beam::{Cart, ModalState};
 use fmu_core::codec::{Reader, Writer};
 use fmu_core::model::Notes;
-use fmu_core::{Access, Experiment, Model, ModelDefinition, ModelError, TaylorInput};
+use fmu_core::{Access, EventUpdate, Experiment, Model, ModelDefinition, ModelError, TaylorInput};
 use planner::chain::MAX_STEPS;
 use planner::shape::MAX_FUNCTIONS;
 use planner::{ChainState, Move, Step};
 use sim::Sim;
-use variables::{Params, ACCESS, MAX_DOFS};
+use variables::{Params, ACCESS, MAX_DOFS, ME_MODES};
 
 pub use variables::DEFINITION;
 
@@ -130,6 +130,37 @@ impl MovingBeam {
         Some(new)
     }
 
+    /// `modal.eta(K+1)`: the modal coordinate of mode `K` (0-based), 0 beyond `model.modes`
+    /// and before initialization.
+    fn modal_eta<const K: usize>(&self) -> Result<f64, ModelError> {
+        Ok(self
+            .sim
+            .as_ref()
+            .and_then(|s| s.state.eta.get(K).copied())
+            .unwrap_or(0.0))
+    }
+
+    /// `modal.etaDot(K+1)` = `der(modal.eta(K+1))`.
+    fn modal_eta_dot<const K: usize>(&self) -> Result<f64, ModelError> {
+        Ok(self
+            .sim
+            .as_ref()
+            .and_then(|s| s.state.eta_dot.get(K).copied())
+            .unwrap_or(0.0))
+    }
+
+    /// `der(modal.etaDot(K+1))`: the modal equation's acceleration at the current time, state
+    /// and applied cart acceleration (0 beyond `model.modes`).
+    fn modal_eta_ddot<const K: usize>(&self) -> Result<f64, ModelError> {
+        self.computed(|s, c| {
+            if K < s.plant.modes() {
+                s.plant.eta_ddot(K, &s.state, c.acceleration)
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// The input derivative of `cart.acceleration` of `order` (1: jerk, 2: snap).
     fn set_acceleration_derivative(&mut self, order: u32, x: f64) -> Result<(), ModelError> {
         fmu_core::input::set_derivative(&mut self.cart, "cart.acceleration", order, x)
@@ -187,6 +218,79 @@ impl Model for MovingBeam {
             self.cart.advance(h);
         }
         Ok(())
+    }
+
+    fn check_model_exchange(&self) -> Result<(), ModelError> {
+        match &self.sim {
+            Some(sim) if sim.plant.modes() > ME_MODES => Err(ModelError::parameter(
+                "model.modes",
+                format!(
+                    "{} modes: Model Exchange integrates at most {ME_MODES} (the states the \
+                     modelDescription declares); use Co-Simulation for more",
+                    sim.plant.modes()
+                ),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    fn set_time(&mut self, t: f64) -> Result<(), ModelError> {
+        let sim = self
+            .sim
+            .as_mut()
+            .ok_or_else(|| ModelError::NotProvided("fmi2SetTime before initialization".into()))?;
+        sim.set_time(t)
+    }
+
+    /// `x = [eta_1 .. eta_ME_MODES, eta'_1 .. eta'_ME_MODES]`; the values of modes beyond
+    /// `model.modes` are ignored (those states are held at 0).
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
+        let sim = self.sim.as_mut().ok_or_else(|| {
+            ModelError::NotProvided("fmi2SetContinuousStates before initialization".into())
+        })?;
+        let n = sim.state.modes().min(ME_MODES);
+        sim.state.eta[..n].copy_from_slice(&x[..n]);
+        sim.state.eta_dot[..n].copy_from_slice(&x[ME_MODES..ME_MODES + n]);
+        Ok(())
+    }
+
+    /// The states' nominals: the quasi-static response of mode `k` to a cart acceleration of
+    /// 1 m/s^2, `|b_k| / omega_k^2` (in sqrt(kg) m), and `|b_k| / omega_k` for its velocity
+    /// (an integrator's absolute tolerance is commonly its relative tolerance times these, so
+    /// the higher modes, whose coordinates are small, are resolved relative to their size);
+    /// 1 for the states beyond `model.modes` and before initialization.
+    fn nominals_of_continuous_states(&self, out: &mut [f64]) {
+        out.fill(1.0);
+        let Some(sim) = &self.sim else {
+            return;
+        };
+        let (omega, b) = (sim.plant.omegas(), sim.plant.participation());
+        for k in 0..sim.plant.modes().min(ME_MODES) {
+            let nominal = b[k].abs() / omega[k];
+            if nominal > 0.0 && nominal.is_finite() {
+                out[k] = nominal / omega[k];
+                out[ME_MODES + k] = nominal;
+            }
+        }
+    }
+
+    /// The commands due at `t` exactly as a communication point of Co-Simulation has them
+    /// (moves ended folded, schedule entries up to `t`, a new `cmd.position`), then the next
+    /// time event: the next start or end of a move or schedule entry.
+    fn event_update(&mut self, t: f64, notes: &mut Notes) -> Result<EventUpdate, ModelError> {
+        let command = self.take_command();
+        let sim = self
+            .sim
+            .as_mut()
+            .ok_or_else(|| ModelError::NotProvided("events before initialization".into()))?;
+        let taken = commands::taken(&sim.chain);
+        sim.commands_at(t, command, notes);
+        commands::warn_combined_limits(&sim.chain, sim.limits(), taken, notes);
+        sim.set_time(t)?;
+        Ok(EventUpdate {
+            next_event_time: sim.next_event_after(t),
+            ..EventUpdate::default()
+        })
     }
 
     fn save_state(&self, w: &mut Writer) {

@@ -683,6 +683,37 @@ impl Sim {
             .step_polynomial(&mut self.stepper, &mut self.next, h, &mut accel)
     }
 
+    /// Model Exchange: evaluate at `t` (s) from now on: the modal state's time and the planned
+    /// input there. With a non-constant `planner.yT`, a time after the horizon the trajectories
+    /// were checked on is refused (as a Co-Simulation step to it would be).
+    pub fn set_time(&mut self, t: f64) -> Result<(), ModelError> {
+        let planner = self.chain.planner();
+        let checked_until = planner.horizon().1;
+        if t > checked_until && planner.config().yt.as_constant().is_none() {
+            return Err(ModelError::Value {
+                name: "planner.yT",
+                reason: format!(
+                    "checked to be finite up to t = {checked_until} s only: t = {t} s is beyond"
+                ),
+            });
+        }
+        self.state.time = t;
+        self.update_plan(t);
+        Ok(())
+    }
+
+    /// The first time event after `t` (s): the next start or end of a move (the planner's own,
+    /// a command's, each impulse of a shaper) or the next schedule entry; `None` when none
+    /// follows.
+    pub fn next_event_after(&self, t: f64) -> Option<f64> {
+        let entry = self
+            .schedule
+            .get(self.next_entry)
+            .map_or(f64::INFINITY, |e| e.time);
+        let next = self.chain.next_event_after(t).min(entry);
+        next.is_finite().then_some(next)
+    }
+
     /// The cart motion applied to the beam at the current time.
     pub fn cart(&self, inputs: &Kinematics) -> Cart {
         if self.drives_cart {

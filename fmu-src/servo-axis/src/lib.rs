@@ -108,16 +108,16 @@ impl ServoAxis {
         }
     }
 
-    /// Cart acceleration, motor force and tracking error now (acceleration and force 0 before
-    /// initialization).
-    fn snapshot(&self) -> (f64, f64, f64) {
+    /// Cart acceleration, motor force, tracking error and `z'` now (acceleration, force and
+    /// `z'` 0 before initialization).
+    fn snapshot(&self) -> (f64, f64, f64, f64) {
         let s = self.state();
         match &self.axis {
             Some(axis) => {
                 let e = axis.eval(&s, &self.inputs, 0.0);
-                (e.acceleration, e.force, e.error)
+                (e.acceleration, e.force, e.error, e.z_rate)
             }
-            None => (0.0, 0.0, self.inputs.reference.value(0) - s.x),
+            None => (0.0, 0.0, self.inputs.reference.value(0) - s.x, 0.0),
         }
     }
 
@@ -187,6 +187,32 @@ impl Model for ServoAxis {
         }
         self.state = next;
         self.inputs = self.inputs.advanced(h);
+        Ok(())
+    }
+
+    /// The dynamics are autonomous in the inputs, which the importer sets: the time is not
+    /// used.
+    fn set_time(&mut self, _t: f64) -> Result<(), ModelError> {
+        match self.axis {
+            Some(_) => Ok(()),
+            None => Err(ModelError::NotProvided(
+                "fmi2SetTime before initialization".into(),
+            )),
+        }
+    }
+
+    /// `x = [cart.position, cart.velocity, servo.integral]`.
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
+        if self.axis.is_none() {
+            return Err(ModelError::NotProvided(
+                "fmi2SetContinuousStates before initialization".into(),
+            ));
+        }
+        self.state = AxisState {
+            x: x[0],
+            v: x[1],
+            z: x[2],
+        };
         Ok(())
     }
 

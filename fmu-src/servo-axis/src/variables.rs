@@ -17,6 +17,12 @@ pub mod vr {
     pub const REF_ACCELERATION: u32 = 22;
     /// `load.force`
     pub const LOAD_FORCE: u32 = 23;
+    /// `cart.position` (a Model Exchange state)
+    pub const POSITION: u32 = 100;
+    /// `cart.velocity` (a Model Exchange state, `der(cart.position)`)
+    pub const VELOCITY: u32 = 101;
+    /// `servo.integral` (a Model Exchange state)
+    pub const INTEGRAL: u32 = 105;
 }
 
 /// Value of `servo.kp`, `servo.kv`, `servo.ki`, `servo.accelerationFeedforward` that selects the
@@ -61,15 +67,28 @@ const fn gain(
     Variable::calculated_parameter(name, vr, description, unit)
 }
 
-const REFS: &[u32] = &[vr::REF_POSITION, vr::REF_VELOCITY, vr::REF_ACCELERATION];
-const ALL: &[u32] = &[
+/// The dependencies with the continuous states (Model Exchange's knowns in Continuous-Time
+/// Mode): `cart.position` x, `cart.velocity` v, `servo.integral` z.
+const ALL_STATES: &[u32] = &[
     vr::REF_POSITION,
     vr::REF_VELOCITY,
     vr::REF_ACCELERATION,
     vr::LOAD_FORCE,
+    vr::POSITION,
+    vr::VELOCITY,
+    vr::INTEGRAL,
 ];
-const POS: &[u32] = &[vr::REF_POSITION];
-const NONE: &[u32] = &[];
+const REFS_STATES: &[u32] = &[
+    vr::REF_POSITION,
+    vr::REF_VELOCITY,
+    vr::REF_ACCELERATION,
+    vr::POSITION,
+    vr::VELOCITY,
+    vr::INTEGRAL,
+];
+const POS_X: &[u32] = &[vr::REF_POSITION, vr::POSITION];
+const X: &[u32] = &[vr::POSITION];
+const V: &[u32] = &[vr::VELOCITY];
 
 fmu_core::variable_table! {
     model ServoAxis;
@@ -123,15 +142,17 @@ fmu_core::variable_table! {
                 .input_derivatives(|m: &mut ServoAxis, k, x| {
                     fmu_core::input::set_derivative(&mut m.inputs.load, "load.force", k, x)
                 })),
-        output("cart.position", 100, "Cart position x", "m", NONE) => Access::real(|m: &ServoAxis| Ok(m.state().x)),
-        output("cart.velocity", 101, "Cart velocity v", "m/s", NONE) => Access::real(|m: &ServoAxis| Ok(m.state().v)),
-        output("cart.acceleration", 102, "Cart acceleration (F - friction - load) / m", "m/s2", ALL) => Access::real(|m: &ServoAxis| Ok(m.snapshot().0)),
-        output("motor.force", 103, "Motor force after the limit", "N", REFS) => Access::real(|m: &ServoAxis| Ok(m.snapshot().1)),
-        output("servo.error", 104, "Position tracking error ref.position - cart.position", "m", POS) => Access::real(|m: &ServoAxis| Ok(m.snapshot().2)),
+        output("cart.position", vr::POSITION, "Cart position x", "m", X) => Access::real(|m: &ServoAxis| Ok(m.state().x)),
+        output("cart.velocity", vr::VELOCITY, "Cart velocity v", "m/s", V).derivative_of(vr::POSITION) => Access::real(|m: &ServoAxis| Ok(m.state().v)),
+        output("cart.acceleration", 102, "Cart acceleration (F - friction - load) / m", "m/s2", ALL_STATES).derivative_of(vr::VELOCITY) => Access::real(|m: &ServoAxis| Ok(m.snapshot().0)),
+        output("motor.force", 103, "Motor force after the limit", "N", REFS_STATES) => Access::real(|m: &ServoAxis| Ok(m.snapshot().1)),
+        output("servo.error", 104, "Position tracking error ref.position - cart.position", "m", POS_X) => Access::real(|m: &ServoAxis| Ok(m.snapshot().2)),
         gain("gains.kp", 200, "Position loop gain in use", "1/s") => Access::real(|m: &ServoAxis| Ok(m.gains().kp)),
         gain("gains.kv", 201, "Velocity loop gain in use", "N.s/m") => Access::real(|m: &ServoAxis| Ok(m.gains().kv)),
         gain("gains.ki", 202, "Velocity loop integral gain in use", "N/m") => Access::real(|m: &ServoAxis| Ok(m.gains().ki)),
         gain("gains.ka", 203, "Acceleration feedforward gain in use", "kg") => Access::real(|m: &ServoAxis| Ok(m.gains().ka)),
+        Variable::continuous_local("servo.integral", vr::INTEGRAL, "Integral z of the velocity error (with anti-windup), a Model Exchange state", Some("m")) => Access::real(|m: &ServoAxis| Ok(m.state().z)),
+        Variable::continuous_local("der(servo.integral)", 106, "z' = (v_cmd - v) + (F - F_cmd) / K_v", Some("m/s")).derivative_of(vr::INTEGRAL).depending(REFS_STATES) => Access::real(|m: &ServoAxis| Ok(m.snapshot().3)),
     ];
 }
 
