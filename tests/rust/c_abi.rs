@@ -269,15 +269,16 @@ fn step_errors_and_fixed_parameters_after_initialization() {
 }
 
 #[test]
-fn instantiation_refuses_model_exchange_wrong_guid_and_null_callbacks() {
+fn instantiation_refuses_wrong_guid_bad_type_and_null_callbacks() {
     let f = fmu();
     let log: Box<Log> = Box::new(std::sync::Mutex::new(Vec::new()));
     let cb = callbacks(&*log as *const Log as *mut std::ffi::c_void);
     let guid = f.description.guid.as_str();
     let last = || log.lock().unwrap().last().cloned().expect("a message").2;
     let me = f.instantiate_raw(Some(c"me"), MODEL_EXCHANGE, Some(guid), Some(&cb));
-    assert!(me.is_null());
-    assert!(last().contains("Model Exchange"), "{}", last());
+    assert!(!me.is_null(), "Model Exchange is provided");
+    // SAFETY: a live instance, freed once.
+    unsafe { f.f::<Free>("fmi2FreeInstance")(me) };
     let wrong = f.instantiate_raw(
         Some(c"g"),
         CO_SIMULATION,
@@ -722,4 +723,176 @@ fn many_interleaved_instances_are_independent() {
 /// observed values.
 fn record_one(inst: &Instance<'_>, k: usize, vrs: &[u32]) -> Vec<u64> {
     record_one_from(inst, k as f64 * H, (k + 1) as f64 * H, vrs)
+}
+
+// ----------------------------------------------------------------------------------------------
+// Model Exchange
+// ----------------------------------------------------------------------------------------------
+
+/// `fmi2EventInfo`.
+#[repr(C)]
+#[derive(Debug, Default, Clone, Copy)]
+struct EventInfo {
+    new_discrete_states_needed: i32,
+    terminate_simulation: i32,
+    nominals_changed: i32,
+    values_changed: i32,
+    next_event_time_defined: i32,
+    next_event_time: f64,
+}
+
+type SetTime = unsafe extern "C" fn(Component, f64) -> i32;
+type Array = unsafe extern "C" fn(Component, *mut f64, usize) -> i32;
+type SetArray = unsafe extern "C" fn(Component, *const f64, usize) -> i32;
+type NewDiscrete = unsafe extern "C" fn(Component, *mut EventInfo) -> i32;
+type Completed = unsafe extern "C" fn(Component, i32, *mut i32, *mut i32) -> i32;
+
+/// Continuous states of the beam's Model Exchange: 2 x 32 modes.
+const NX: usize = 64;
+
+/// A Model Exchange instance of the beam with a recording logger (freed at the end of `body`).
+fn with_me(body: impl FnOnce(&Fmu, Component, &dyn Fn() -> String)) {
+    let f = fmu();
+    let log: Box<Log> = Box::new(std::sync::Mutex::new(Vec::new()));
+    let cb = callbacks(&*log as *const Log as *mut std::ffi::c_void);
+    let c = f.instantiate_raw(
+        Some(c"me"),
+        MODEL_EXCHANGE,
+        Some(&f.description.guid),
+        Some(&cb),
+    );
+    assert!(!c.is_null());
+    let last = || {
+        log.lock()
+            .unwrap()
+            .last()
+            .cloned()
+            .map(|m| m.2)
+            .unwrap_or_default()
+    };
+    body(f, c, &last);
+    // SAFETY: a live instance, freed once.
+    unsafe { f.f::<Free>("fmi2FreeInstance")(c) };
+}
+
+#[test]
+fn model_exchange_call_sequence_and_bad_calls() {
+    with_me(|f, c, last| {
+        let mut x = [0.0; NX];
+        let mut dx = [0.0; NX];
+        let mut info = EventInfo::default();
+        // SAFETY: a live ME instance; arrays valid for the lengths given.
+        unsafe {
+            let get =
+                |name: &str, out: &mut [f64], n: usize| f.f::<Array>(name)(c, out.as_mut_ptr(), n);
+            // before initialization: no states, no time, no step
+            assert_eq!(get("fmi2GetContinuousStates", &mut x, NX), ERROR);
+            assert!(last().contains("Illegal call sequence"), "{}", last());
+            assert_eq!(f.f::<SetTime>("fmi2SetTime")(c, 0.1), ERROR);
+            assert_eq!(get("fmi2GetNominalsOfContinuousStates", &mut x, NX), OK);
+            assert_eq!(
+                f.f::<Setup>("fmi2SetupExperiment")(c, 0, 0.0, 0.0, 1, 4.0),
+                OK
+            );
+            assert_eq!(f.f::<C0>("fmi2EnterInitializationMode")(c), OK);
+            assert_eq!(get("fmi2GetContinuousStates", &mut x, NX), OK);
+            assert_eq!(f.f::<C0>("fmi2ExitInitializationMode")(c), OK);
+            // Event Mode: no Co-Simulation step, no states set
+            assert_eq!(f.f::<DoStep>("fmi2DoStep")(c, 0.0, H, 1), ERROR);
+            assert!(
+                last().contains("fmi2DoStep: Illegal call sequence"),
+                "{}",
+                last()
+            );
+            assert_eq!(
+                f.f::<SetArray>("fmi2SetContinuousStates")(c, x.as_ptr(), NX),
+                ERROR
+            );
+            assert_eq!(
+                f.f::<NewDiscrete>("fmi2NewDiscreteStates")(c, null_mut()),
+                ERROR
+            );
+            assert!(last().contains("NULL"), "{}", last());
+            assert_eq!(
+                f.f::<NewDiscrete>("fmi2NewDiscreteStates")(c, &mut info),
+                OK
+            );
+            // the planner's move of planner.T = 3 s from 0 s ends at 3 s
+            assert_eq!(info.next_event_time_defined, 1, "{info:?}");
+            assert_eq!(info.next_event_time, 3.0);
+            assert_eq!(info.new_discrete_states_needed, 0);
+            assert_eq!(f.f::<C0>("fmi2EnterContinuousTimeMode")(c), OK);
+            assert_eq!(
+                f.f::<NewDiscrete>("fmi2NewDiscreteStates")(c, &mut info),
+                ERROR
+            );
+            // wrong lengths, non-finite values and times are refused, the instance stays
+            assert_eq!(get("fmi2GetDerivatives", &mut dx, NX - 1), ERROR);
+            assert!(
+                last().contains("63 values given, the model has 64"),
+                "{}",
+                last()
+            );
+            assert_eq!(get("fmi2GetEventIndicators", &mut dx, 1), ERROR);
+            assert_eq!(f.f::<SetTime>("fmi2SetTime")(c, f64::NAN), ERROR);
+            assert_eq!(f.f::<SetTime>("fmi2SetTime")(c, -1.0), ERROR);
+            let mut bad = x;
+            bad[3] = f64::INFINITY;
+            assert_eq!(
+                f.f::<SetArray>("fmi2SetContinuousStates")(c, bad.as_ptr(), NX),
+                ERROR
+            );
+            assert_eq!(
+                f.f::<SetArray>("fmi2SetContinuousStates")(c, null(), NX),
+                ERROR
+            );
+            // a right-hand side: der(eta_k) is eta_k', and the modes beyond model.modes are 0
+            assert_eq!(f.f::<SetTime>("fmi2SetTime")(c, 0.5), OK);
+            x[0] = 1e-3;
+            x[32] = 2e-3;
+            assert_eq!(
+                f.f::<SetArray>("fmi2SetContinuousStates")(c, x.as_ptr(), NX),
+                OK
+            );
+            assert_eq!(get("fmi2GetDerivatives", &mut dx, NX), OK);
+            assert_eq!(dx[0], 2e-3);
+            assert!(dx[32].is_finite() && dx[32] != 0.0);
+            assert!(
+                dx[16..32].iter().chain(&dx[48..]).all(|d| *d == 0.0),
+                "{dx:?}"
+            );
+            let (mut enter, mut stop) = (7, 7);
+            let completed = f.f::<Completed>("fmi2CompletedIntegratorStep");
+            assert_eq!(completed(c, 1, &mut enter, &mut stop), OK);
+            assert_eq!((enter, stop), (0, 0));
+            assert_eq!(completed(c, 1, null_mut(), &mut stop), ERROR);
+            assert_eq!(f.f::<C0>("fmi2EnterEventMode")(c), OK);
+            assert_eq!(f.f::<C0>("fmi2Terminate")(c), OK);
+            assert_eq!(get("fmi2GetDerivatives", &mut dx, NX), OK);
+            assert_eq!(f.f::<SetTime>("fmi2SetTime")(c, 1.0), ERROR);
+        }
+    });
+}
+
+#[test]
+fn co_simulation_instances_refuse_the_model_exchange_functions() {
+    let f = fmu();
+    let inst = f.instantiate();
+    inst.initialize(0.0, Some(1.0), &[]);
+    let mut x = [0.0; NX];
+    // SAFETY: a live CS instance; the array is valid for NX values.
+    unsafe {
+        assert_eq!(f.f::<SetTime>("fmi2SetTime")(inst.c, 0.5), ERROR);
+        assert_eq!(
+            f.f::<Array>("fmi2GetDerivatives")(inst.c, x.as_mut_ptr(), NX),
+            ERROR
+        );
+        assert_eq!(f.f::<C0>("fmi2EnterEventMode")(inst.c), ERROR);
+    }
+    assert!(
+        inst.last_error().contains("Illegal call sequence"),
+        "{}",
+        inst.last_error()
+    );
+    assert_eq!(inst.step(0.0, H), OK);
 }

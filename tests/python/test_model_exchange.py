@@ -1,0 +1,132 @@
+"""FMI 2.0 Model Exchange of both FMUs through fmpy's CVode, against their own Co-Simulation:
+the same .fmu, one modelDescription with both interfaces; the tip of the beam within 1e-8 m of
+the exact Co-Simulation steps on the default experiment and on the paper's Example 2, the time
+events at the starts and ends of the moves, the servo's states against its RK4 steps.
+
+Figures (printed with -s): the largest tip difference, the CVode wall time and the number of
+derivative evaluations (fmi2GetDerivatives calls, counted through fmpy's call logger; CVode's
+own step count is not reachable through simulate_fmu)."""
+
+import time
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+from conftest import _fmu
+
+RTOL = 1e-10
+# The paper's Example 2 (Sec. 6.1): a non-constant flat output before the move.
+EXAMPLE2 = {"planner.y0": "1 + 10*t^2*exp(-2*t)"}
+
+
+@pytest.fixture(scope="session")
+def servo_fmu():
+    return _fmu("ServoAxis")
+
+
+def run_me(fmu, names, count=False, **kw):
+    """simulate_fmu as Model Exchange with CVode; with `count`, also the number of
+    fmi2GetDerivatives calls."""
+    calls = {"n": 0}
+
+    def logger(message):
+        if message.startswith("fmi2GetDerivatives"):
+            calls["n"] += 1
+
+    t0 = time.perf_counter()
+    res = simulate_fmu(
+        str(fmu), fmi_type="ModelExchange", solver="CVode", relative_tolerance=RTOL,
+        output=list(names), fmi_call_logger=logger if count else None, **kw,
+    )
+    return res, time.perf_counter() - t0, calls["n"]
+
+
+def run_cs(fmu, names, **kw):
+    return simulate_fmu(str(fmu), fmi_type="CoSimulation", output=list(names), **kw)
+
+
+def at(res, name, times):
+    """`name` of an ME result at `times`: the value recorded last at each time (after the
+    event update where a time holds two rows)."""
+    t = res["time"]
+    idx = np.searchsorted(t, times, side="right") - 1
+    assert np.allclose(t[idx], times, rtol=0, atol=1e-12)
+    return res[name][idx]
+
+
+def test_one_description_with_both_interfaces(beam_fmu, servo_fmu):
+    for fmu, states in ((beam_fmu, 64), (servo_fmu, 3)):
+        md = read_model_description(str(fmu))
+        assert md.modelExchange is not None and md.coSimulation is not None
+        assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
+        assert md.numberOfContinuousStates == states
+        assert len(md.derivatives) == states
+        assert validate_fmu(str(fmu)) == []
+
+
+@pytest.mark.parametrize("case", ["default", "example2"])
+def test_beam_tip_matches_co_simulation(beam_fmu, case):
+    start = EXAMPLE2 if case == "example2" else {}
+    names = ("tip.position", "tip.velocity", "base.force")
+    me, wall, _ = run_me(beam_fmu, names, start_values=start, output_interval=1e-3)
+    cs = run_cs(beam_fmu, names, start_values=start, output_interval=1e-3)
+    tip = at(me, "tip.position", cs["time"])
+    diff = np.max(np.abs(tip - cs["tip.position"]))
+    vel = np.max(np.abs(at(me, "tip.velocity", cs["time"]) - cs["tip.velocity"]))
+    print(f"{case}: max |tip ME - CS| = {diff:.2e} m, max |tip velocity| difference "
+          f"{vel:.2e} m/s, CVode wall time {wall:.2f} s")
+    assert diff < 1e-8
+    # the outputs are those of a moving tip, not both zero
+    assert np.ptp(cs["tip.position"]) > 0.1
+
+
+def test_beam_derivative_evaluations(beam_fmu):
+    me, _, n = run_me(beam_fmu, ("tip.position",), count=True, output_interval=1e-3)
+    print(f"default experiment: {n} fmi2GetDerivatives calls (rtol {RTOL})")
+    assert n > 0
+
+
+def test_time_events_at_move_start_and_end(beam_fmu):
+    """Move of planner.T = 3 s from 0 s, a schedule entry at 3.2 s: fmpy records the outputs
+    twice at each time event (before and after the event update); those times are exactly
+    the start and end of the planner's move and the entry's start. Four modes keep CVode's
+    work small (the stiffness grows with the highest mode's frequency)."""
+    start = {"planner.schedule": "3.2:0.1", "model.modes": 4}
+    names = ("tip.position", "move.active", "move.count")
+    me, _, _ = run_me(beam_fmu, names, start_values=start, output_interval=0.01)
+    t = me["time"]
+    events = sorted(set(t[1:][np.diff(t) == 0]))
+    print(f"event times: {events}")
+    assert events == [0.0, 3.0, 3.2]
+    after = lambda s: me[s][np.searchsorted(t, 3.2, side="right") - 1]
+    assert after("move.count") == 2 and after("move.active")
+    cs = run_cs(beam_fmu, names, start_values=start, output_interval=0.01)
+    diff = np.max(np.abs(at(me, "tip.position", cs["time"]) - cs["tip.position"]))
+    print(f"with the schedule: max |tip ME - CS| = {diff:.2e} m")
+    assert diff < 1e-8
+
+
+def test_beam_refuses_more_modes_than_declared(beam_fmu):
+    with pytest.raises(Exception):
+        run_me(beam_fmu, ("tip.position",), start_values={"model.modes": 33,
+                                                          "model.elements": 10},
+               stop_time=0.1)
+    # Co-Simulation takes them
+    cs = run_cs(beam_fmu, ("tip.position",), start_values={"model.modes": 33,
+                                                           "model.elements": 10},
+                stop_time=0.01)
+    assert np.all(np.isfinite(cs["tip.position"]))
+
+
+def test_servo_states_match_co_simulation(servo_fmu):
+    names = ("cart.position", "cart.velocity", "motor.force")
+    start = {"ref.position": 0.1}
+    me, wall, _ = run_me(servo_fmu, names, start_values=start, output_interval=1e-3)
+    cs = run_cs(servo_fmu, names, start_values=start, output_interval=1e-3)
+    x = at(me, "cart.position", cs["time"])
+    diff = np.max(np.abs(x - cs["cart.position"]))
+    print(f"servo: max |x ME - CS| = {diff:.2e} m, CVode wall time {wall:.2f} s")
+    assert abs(cs["cart.position"][-1] - 0.1) < 1e-3
+    assert diff < 1e-7
