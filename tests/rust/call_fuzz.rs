@@ -4,7 +4,11 @@
 //! near the length, nesting and instruction limits, the `planner.timing` and `ff.method` values,
 //! command schedules (`planner.schedule`, also with commands a millisecond apart), drive limits
 //! `limits.*` from none to tight), step sizes (from 5e-324 s to 1e300 s), communication points,
-//! FMU states, corrupted serialized states, NULL pointers and length 0.
+//! FMU states, corrupted serialized states, NULL pointers and length 0. The second slot starts
+//! as a Model Exchange instance and a third of the re-instantiated slots are: the Model
+//! Exchange calls (time, states of the right and wrong lengths, non-finite values, Event and
+//! Continuous-Time Mode, completed integrator steps) are made on them and on the Co-Simulation
+//! ones.
 //!
 //! Checked after every call, against an oracle written here from the FMI 2.0 standard:
 //! - the status is one of OK, Warning, Discard, Error (never Fatal, Pending or garbage), and the
@@ -13,7 +17,9 @@
 //! - calls the standard forbids return Error: NULL arrays with nvr > 0, unknown value
 //!   references, NaN reals, setting an output, doStep outside stepComplete or with h <= 0,
 //!   non-finite or at a wrong communication point, enter/exit initialization out of order,
-//!   a truncated serialized state;
+//!   a truncated serialized state; a Model Exchange function on a Co-Simulation instance and
+//!   a step on a Model Exchange one; a Model Exchange call out of its modes, with an array of
+//!   the wrong length, a non-finite state or time, a time before the start, a NULL event info;
 //! - every Real a successful getter returns is finite.
 //!
 //! Resealed bit-flipped bodies (valid checksum, corrupted payload) are generated too
@@ -64,7 +70,15 @@ enum Op {
     Terminate,
     Reset,
     CancelStep,
-    FreeAndInstantiate,
+    /// Free the slot and instantiate it again: Model Exchange when the selector is a
+    /// multiple of 3.
+    FreeAndInstantiate(u8),
+    /// One Model Exchange call (`call` selects it, `val` its values, `n` its array length).
+    Me {
+        call: u8,
+        val: u16,
+        n: u8,
+    },
     Set {
         ty: u8,
         vrs: Vec<u16>,
@@ -120,7 +134,8 @@ fn op() -> impl Strategy<Value = (bool, Op)> {
         1 => Just(Op::Terminate),
         1 => Just(Op::Reset),
         1 => Just(Op::CancelStep),
-        1 => Just(Op::FreeAndInstantiate),
+        1 => any::<u8>().prop_map(Op::FreeAndInstantiate),
+        14 => (any::<u8>(), any::<u16>(), any::<u8>()).prop_map(|(call, val, n)| Op::Me { call, val, n }),
         12 => (0u8..4, vrs.clone(), prop::collection::vec(any::<u16>(), 3), prop::bool::weighted(0.05), prop::bool::weighted(0.05))
             .prop_map(|(ty, vrs, vals, null_vr, null_val)| Op::Set { ty, vrs, vals, null_vr, null_val }),
         8 => (0u8..4, vrs, prop::bool::weighted(0.05), prop::bool::weighted(0.05))
@@ -238,12 +253,18 @@ enum Phase {
     Init,
     Step,
     Terminated,
+    /// Model Exchange: Event Mode.
+    Event,
+    /// Model Exchange: Continuous-Time Mode.
+    Continuous,
     /// After a refused or failed call whose effect the oracle does not model.
     Unknown,
 }
 
 struct Slot<'a> {
     inst: Instance<'a>,
+    /// A Model Exchange instance.
+    me: bool,
     phase: Phase,
     /// The communication point the instance is at, as far as the oracle knows.
     time: f64,
@@ -271,6 +292,8 @@ struct Stats {
     deserialized_ok: usize,
     discarded: usize,
     mutated_refused: usize,
+    /// Successful Model Exchange calls.
+    me_ok: usize,
 }
 
 impl Stats {
@@ -282,12 +305,14 @@ impl Stats {
         self.deserialized_ok += o.deserialized_ok;
         self.discarded += o.discarded;
         self.mutated_refused += o.mutated_refused;
+        self.me_ok += o.me_ok;
     }
 }
 
-fn new_slot(fmu: &Fmu) -> Slot<'_> {
+fn new_slot(fmu: &Fmu, me: bool) -> Slot<'_> {
     Slot {
-        inst: fmu.instantiate(),
+        inst: fmu.instantiate_as(if me { MODEL_EXCHANGE } else { CO_SIMULATION }),
+        me,
         phase: Phase::Instantiated,
         time: 0.0,
         stop: None,
@@ -300,7 +325,7 @@ impl<'a> Harness<'a> {
         Harness {
             fmu,
             vars: fmu.description.variables.clone(),
-            slots: [new_slot(fmu), new_slot(fmu)],
+            slots: [new_slot(fmu, false), new_slot(fmu, true)],
             blobs: Vec::new(),
             calls: 0,
             stats: Stats::default(),
@@ -415,7 +440,9 @@ impl<'a> Harness<'a> {
                     let must = (known && phase != Phase::Init).then_some("out of order");
                     self.check(s, st, before, must, "fmi2ExitInitializationMode");
                     self.stats.inits_ok += usize::from(st == OK);
+                    let me = self.slots[s].me;
                     self.slots[s].phase = match st {
+                        OK if me => Phase::Event,
                         OK => Phase::Step,
                         _ if phase == Phase::Init => Phase::Unknown,
                         _ => phase,
@@ -449,14 +476,15 @@ impl<'a> Harness<'a> {
                         "fmi2CancelStep",
                     );
                 }
-                Op::FreeAndInstantiate => {
+                Op::FreeAndInstantiate(kind) => {
                     let slot = &mut self.slots[s];
                     for (st, _) in std::mem::take(&mut slot.states) {
                         assert_eq!(slot.inst.free_state(st), OK);
                     }
-                    self.slots[s] = new_slot(fmu);
+                    self.slots[s] = new_slot(fmu, kind % 3 == 0);
                     self.calls += 2;
                 }
+                Op::Me { call, val, n } => self.model_exchange(s, *call, *val, *n, before),
                 Op::Set {
                     ty,
                     vrs,
@@ -498,7 +526,9 @@ impl<'a> Harness<'a> {
                     ];
                     let hv = hs[*h as usize % hs.len()];
                     let st = fmu.f::<DoStep>("fmi2DoStep")(c, t, hv, 1);
-                    let must = if !(hv > 0.0 && hv.is_finite()) {
+                    let must = if slot.me {
+                        Some("a Model Exchange instance does not step")
+                    } else if !(hv > 0.0 && hv.is_finite()) {
                         Some("h must be finite and > 0")
                     } else if !t.is_finite() {
                         Some("non-finite communication point")
@@ -652,6 +682,155 @@ impl<'a> Harness<'a> {
         }
     }
 
+    /// One Model Exchange call on slot `s`, checked against the Model Exchange state table
+    /// (FMI 2.0 standard, section 3.2.3) and the argument rules.
+    fn model_exchange(&mut self, s: usize, call: u8, val: u16, n: u8, before: usize) {
+        /// The beam's continuous states (2 x 32 modes).
+        const NX: usize = 64;
+        type SetTime = unsafe extern "C" fn(Component, f64) -> c_int;
+        type Array = unsafe extern "C" fn(Component, *mut f64, usize) -> c_int;
+        type SetArray = unsafe extern "C" fn(Component, *const f64, usize) -> c_int;
+        type NewDiscrete = unsafe extern "C" fn(Component, *mut [f64; 4]) -> c_int;
+        type Completed = unsafe extern "C" fn(Component, c_int, *mut c_int, *mut c_int) -> c_int;
+        use Phase::*;
+        let fmu = self.fmu;
+        let slot = &self.slots[s];
+        let (c, phase, me, time) = (slot.inst.c, slot.phase, slot.me, slot.time);
+        let known = phase != Unknown;
+        let in_phase = |allowed: &[Phase]| !known || allowed.contains(&phase);
+        let v = REALS[val as usize % REALS.len()];
+        let len = [NX, NX, NX, NX, NX, NX - 1, 0, NX + 1][n as usize % 8];
+        let mut buf = vec![0.0; NX + 1];
+        let mut why: Option<&str> = None;
+        let mut note = |cond: bool, reason: &'static str| {
+            if cond && why.is_none() {
+                why = Some(reason);
+            }
+        };
+        note(!me, "a Model Exchange function on a Co-Simulation instance");
+        let mut next = None;
+        // SAFETY: a live instance; every array is valid for the length passed (buf holds
+        // NX + 1 values), or NULL where the layer's checks are probed.
+        let (st, what) = unsafe {
+            match call % 10 {
+                0 => {
+                    let t = [time, time + 1e-3, time + 0.37, f64::NAN, -1.0, v][val as usize % 6];
+                    note(
+                        !in_phase(&[Event, Continuous]),
+                        "fmi2SetTime out of its modes",
+                    );
+                    note(!t.is_finite(), "non-finite time");
+                    let st = fmu.f::<SetTime>("fmi2SetTime")(c, t);
+                    if st == OK {
+                        self.slots[s].time = t;
+                    }
+                    (st, "fmi2SetTime")
+                }
+                1 => {
+                    buf.fill(0.0);
+                    buf[val as usize % NX] = v;
+                    note(
+                        !in_phase(&[Continuous]),
+                        "fmi2SetContinuousStates out of CT mode",
+                    );
+                    note(len != NX, "wrong number of states");
+                    note(!v.is_finite() && len == NX, "non-finite state");
+                    let p = if n % 17 == 16 { null() } else { buf.as_ptr() };
+                    note(p.is_null(), "NULL states");
+                    (
+                        fmu.f::<SetArray>("fmi2SetContinuousStates")(c, p, len),
+                        "fmi2SetContinuousStates",
+                    )
+                }
+                k @ 2..=4 => {
+                    let (name, allowed): (&str, &[Phase]) = match k {
+                        2 => ("fmi2GetDerivatives", &[Event, Continuous, Terminated]),
+                        3 => (
+                            "fmi2GetContinuousStates",
+                            &[Init, Event, Continuous, Terminated],
+                        ),
+                        _ => (
+                            "fmi2GetNominalsOfContinuousStates",
+                            &[Instantiated, Event, Continuous, Terminated],
+                        ),
+                    };
+                    note(!in_phase(allowed), "a getter out of its modes");
+                    note(len != NX, "wrong number of states");
+                    let st = fmu.f::<Array>(name)(c, buf.as_mut_ptr(), len);
+                    if st == OK {
+                        assert!(buf[..len].iter().all(|x| x.is_finite()), "{name}: {buf:?}");
+                    }
+                    (st, name)
+                }
+                5 => {
+                    note(
+                        !in_phase(&[Event, Continuous]),
+                        "fmi2EnterEventMode out of its modes",
+                    );
+                    next = Some(Event);
+                    (fmu.f::<C0>("fmi2EnterEventMode")(c), "fmi2EnterEventMode")
+                }
+                6 => {
+                    note(
+                        !in_phase(&[Event]),
+                        "fmi2NewDiscreteStates out of Event Mode",
+                    );
+                    let mut info = [0.0f64; 4];
+                    let p: *mut [f64; 4] = if n % 5 == 4 { null_mut() } else { &mut info };
+                    note(p.is_null(), "NULL event info");
+                    (
+                        fmu.f::<NewDiscrete>("fmi2NewDiscreteStates")(c, p),
+                        "fmi2NewDiscreteStates",
+                    )
+                }
+                7 => {
+                    note(
+                        !in_phase(&[Event]),
+                        "fmi2EnterContinuousTimeMode out of Event Mode",
+                    );
+                    next = Some(Continuous);
+                    (
+                        fmu.f::<C0>("fmi2EnterContinuousTimeMode")(c),
+                        "fmi2EnterContinuousTimeMode",
+                    )
+                }
+                8 => {
+                    note(
+                        !in_phase(&[Continuous]),
+                        "fmi2CompletedIntegratorStep out of CT mode",
+                    );
+                    let (mut enter, mut stop) = (7, 7);
+                    let st = fmu.f::<Completed>("fmi2CompletedIntegratorStep")(
+                        c, 1, &mut enter, &mut stop,
+                    );
+                    if st == OK {
+                        assert_eq!((enter, stop), (0, 0));
+                    }
+                    (st, "fmi2CompletedIntegratorStep")
+                }
+                _ => {
+                    let ni = n as usize % 2;
+                    note(
+                        !in_phase(&[Init, Event, Continuous, Terminated]),
+                        "out of its modes",
+                    );
+                    note(ni != 0, "the model has no event indicators");
+                    (
+                        fmu.f::<Array>("fmi2GetEventIndicators")(c, buf.as_mut_ptr(), ni),
+                        "fmi2GetEventIndicators",
+                    )
+                }
+            }
+        };
+        self.check(s, st, before, why, what);
+        self.stats.me_ok += usize::from(st == OK);
+        if st == OK {
+            if let Some(p) = next {
+                self.slots[s].phase = p;
+            }
+        }
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn set(
         &mut self,
@@ -696,7 +875,7 @@ impl<'a> Harness<'a> {
                 Some(v)
                     if v.causality == "parameter"
                         && v.variability == "fixed"
-                        && phase == Phase::Step =>
+                        && matches!(phase, Phase::Step | Phase::Event | Phase::Continuous) =>
                 {
                     why = why.or(Some("fixed parameter after initialization"))
                 }
@@ -982,4 +1161,8 @@ fn random_call_sequences_never_crash_and_refusals_are_errors() {
     assert!(st.inits_ok * 200 >= n, "successful initializations: {st:?}");
     assert!(st.steps_ok * 50 >= n, "successful steps: {st:?}");
     assert!(st.deserialized_ok > 0 && st.mutated_refused > 0, "{st:?}");
+    assert!(
+        st.me_ok * 200 >= n,
+        "successful Model Exchange calls: {st:?}"
+    );
 }

@@ -318,9 +318,10 @@ impl<M: Model> Instance<M> {
         &self.guid
     }
 
-    /// Check the mask of `f` against the current state.
+    /// Check that `f` belongs to the instance's interface and its mask allows the current
+    /// state.
     pub fn check_state(&self, f: Function) -> Result<(), CallError> {
-        if f.allowed_in(self.clock.state) {
+        if f.belongs_to(self.interface) && f.allowed_in(self.clock.state) {
             Ok(())
         } else {
             Err(CallError::IllegalCallSequence {
@@ -872,8 +873,25 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// `SetFMUstate`: model, time and state-machine state as they were.
+    /// Refuse a state-machine state the instance's interface never enters.
+    fn check_interface_of(&self, state: State) -> Result<(), CallError> {
+        let foreign = match self.interface {
+            Interface::CoSimulation => state.is_model_exchange_only(),
+            Interface::ModelExchange => state.is_co_simulation_only(),
+        };
+        if foreign {
+            return Err(CallError::Model(ModelError::State(format!(
+                "state {state:?} belongs to the other interface than this instance's ({:?})",
+                self.interface
+            ))));
+        }
+        Ok(())
+    }
+
+    /// `SetFMUstate`: model, time and state-machine state as they were (a state of an
+    /// instance of the other interface in a state this one never enters is refused).
     pub fn set_fmu_state(&mut self, s: &Snapshot<M>) -> Result<(), CallError> {
+        self.check_interface_of(s.clock.state)?;
         self.forget_preview();
         self.model = s.model.clone();
         self.clock = s.clock;
@@ -914,16 +932,7 @@ impl<M: Model> Instance<M> {
         let body = envelope::open(&self.guid, bytes)?;
         let mut r = Reader::new(body);
         let clock = Clock::decode(&mut r)?;
-        let foreign = match self.interface {
-            Interface::CoSimulation => clock.state.is_model_exchange_only(),
-            Interface::ModelExchange => clock.state.is_co_simulation_only(),
-        };
-        if foreign {
-            return Err(CallError::Model(ModelError::State(format!(
-                "state {:?} belongs to the other interface than this instance's ({:?})",
-                clock.state, self.interface
-            ))));
-        }
+        self.check_interface_of(clock.state)?;
         let mut model = M::new();
         read_settable(&mut model, &mut r)?;
         let experiment = clock.experiment();

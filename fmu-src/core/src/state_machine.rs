@@ -183,6 +183,44 @@ impl Function {
         }
     }
 
+    /// True for the functions of Model Exchange only.
+    pub const fn is_model_exchange_only(self) -> bool {
+        matches!(
+            self,
+            Function::SetTime
+                | Function::SetContinuousStates
+                | Function::EnterEventMode
+                | Function::NewDiscreteStates
+                | Function::EnterContinuousTimeMode
+                | Function::CompletedIntegratorStep
+                | Function::GetContinuousStates
+                | Function::GetDerivatives
+                | Function::GetNominals
+        )
+    }
+
+    /// True for the functions of Co-Simulation only.
+    pub const fn is_co_simulation_only(self) -> bool {
+        matches!(
+            self,
+            Function::SetRealInputDerivatives
+                | Function::GetRealOutputDerivatives
+                | Function::DoStep
+                | Function::CancelStep
+                | Function::GetStatus
+        )
+    }
+
+    /// True when an instance of `interface` may call the function at all (the masks are
+    /// shared by both interfaces' states: a Model Exchange getter allowed in `Terminated` is
+    /// still not a Co-Simulation function).
+    pub const fn belongs_to(self, interface: Interface) -> bool {
+        match interface {
+            Interface::CoSimulation => !self.is_model_exchange_only(),
+            Interface::ModelExchange => !self.is_co_simulation_only(),
+        }
+    }
+
     /// True when the function may be called in `state`.
     pub const fn allowed_in(self, state: State) -> bool {
         self.mask() & state.bit() != 0
@@ -394,6 +432,25 @@ mod tests {
                 assert_eq!(f.allowed_in(s), expected(f).contains(&s), "{f:?} in {s:?}");
             }
         }
+    }
+
+    /// Every function whose mask has a state only one interface enters belongs to that
+    /// interface, and the functions of one interface are refused by the other's instances.
+    #[test]
+    fn functions_belong_to_their_interface() {
+        for f in FUNCTIONS {
+            for s in State::ALL {
+                if f.allowed_in(s) && s.is_model_exchange_only() {
+                    assert!(f.belongs_to(Interface::ModelExchange), "{f:?} in {s:?}");
+                }
+                if f.allowed_in(s) && s.is_co_simulation_only() {
+                    assert!(f.belongs_to(Interface::CoSimulation), "{f:?} in {s:?}");
+                }
+            }
+        }
+        assert!(!Function::GetDerivatives.belongs_to(Interface::CoSimulation));
+        assert!(!Function::SetRealInputDerivatives.belongs_to(Interface::ModelExchange));
+        assert!(Function::GetValue.belongs_to(Interface::ModelExchange));
     }
 
     #[test]

@@ -79,9 +79,12 @@ fn forged_clocks_are_refused() {
         ("state", 0u32.to_le_bytes().to_vec(), "unknown state bits"),
         (
             "state",
-            (1u32 << 8).to_le_bytes().to_vec(),
+            (1u32 << 10).to_le_bytes().to_vec(),
             "unknown state bits",
         ),
+        // A Model Exchange state in a Co-Simulation instance's blob.
+        ("state", bits(State::EventMode), "other interface"),
+        ("state", bits(State::ContinuousTimeMode), "other interface"),
         ("state", 3u32.to_le_bytes().to_vec(), "unknown state bits"),
         ("state", bits(State::Instantiated), "initialized = true"),
         (

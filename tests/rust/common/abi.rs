@@ -259,14 +259,15 @@ impl Fmu {
 
     /// A fresh co-simulation instance with a recording logger.
     pub fn instantiate(&self) -> Instance<'_> {
+        self.instantiate_as(CO_SIMULATION)
+    }
+
+    /// A fresh instance of `fmuType` `kind` ([`CO_SIMULATION`] or [`MODEL_EXCHANGE`]) with a
+    /// recording logger.
+    pub fn instantiate_as(&self, kind: c_int) -> Instance<'_> {
         let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
         let cb = Box::new(callbacks(&*log as *const Log as *mut c_void));
-        let c = self.instantiate_raw(
-            Some(c"e2e"),
-            CO_SIMULATION,
-            Some(&self.description.guid),
-            Some(&cb),
-        );
+        let c = self.instantiate_raw(Some(c"e2e"), kind, Some(&self.description.guid), Some(&cb));
         assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", log.lock());
         Instance {
             fmu: self,
