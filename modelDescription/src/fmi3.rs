@@ -9,7 +9,8 @@
 //! `<Int32>`, `<Boolean>`, `<String>` elements (a String's start value is a `<Start value>`
 //! child); the independent variable `time`
 //! ([`fmu_core::variables::TIME_VALUE_REFERENCE`]), which FMI 3.0 requires; `<ModelStructure>`
-//! entries and dependencies by value reference instead of index. Every variable is a scalar.
+//! entries and dependencies by value reference instead of index; `<ModelExchange>` with
+//! `<ContinuousStateDerivative>` entries when the table has continuous states.
 
 use std::io;
 
@@ -47,6 +48,7 @@ impl ModelDescription {
             root.push_attribute((k, v));
         }
         start(w, root)?;
+        self.write_model_exchange_fmi3(w)?;
         self.write_co_simulation_fmi3(w)?;
         self.write_units(w)?;
         start(w, BytesStart::new("LogCategories"))?;
@@ -81,14 +83,14 @@ impl ModelDescription {
         empty(w, time)?;
         for v in &self.variables {
             match self.array_of(v.value_reference) {
-                None => write_variable(w, v, None)?,
+                None => write_variable(w, v, None, self.derivative_vr(v))?,
                 Some(a) if a.elements[0] == v.value_reference => {
                     let elements: Vec<&crate::ScalarVariable> = a
                         .elements
                         .iter()
                         .filter_map(|vr| self.variables.iter().find(|x| x.value_reference == *vr))
                         .collect();
-                    write_variable(w, v, Some((a, &elements)))?;
+                    write_variable(w, v, Some((a, &elements)), None)?;
                 }
                 Some(_) => {}
             }
@@ -96,19 +98,35 @@ impl ModelDescription {
         end(w, "ModelVariables")?;
         start(w, BytesStart::new("ModelStructure"))?;
         self.unknowns_fmi3(w, "Output", &self.model_structure.outputs)?;
-        let initial: Vec<Unknown> = self
-            .model_structure
-            .initial_unknowns
-            .iter()
-            .filter(|u| {
-                let local = self.variables[u.index - 1].causality == "local";
-                !(local && self.model_structure.continuous.contains(&u.index))
-            })
-            .cloned()
-            .collect();
-        self.unknowns_fmi3(w, "InitialUnknown", &initial)?;
+        self.unknowns_fmi3(
+            w,
+            "ContinuousStateDerivative",
+            &self.model_structure.derivatives,
+        )?;
+        self.unknowns_fmi3(w, "InitialUnknown", &self.model_structure.initial_unknowns)?;
         end(w, "ModelStructure")?;
         end(w, "fmiModelDescription")
+    }
+
+    /// `<ModelExchange>` (before `<CoSimulation>`, the schema's order), when declared.
+    fn write_model_exchange_fmi3(&self, w: &mut W) -> io::Result<()> {
+        let Some(m) = &self.model_exchange else {
+            return Ok(());
+        };
+        let mut me = BytesStart::new("ModelExchange");
+        me.push_attribute(("modelIdentifier", m.model_identifier.as_str()));
+        me.push_attribute(("canGetAndSetFMUState", b(m.can_get_and_set_fmu_state)));
+        me.push_attribute(("canSerializeFMUState", b(m.can_serialize_fmu_state)));
+        me.push_attribute((
+            "providesDirectionalDerivatives",
+            b(m.provides_directional_derivative),
+        ));
+        me.push_attribute(("providesAdjointDerivatives", "false"));
+        me.push_attribute((
+            "needsCompletedIntegratorStep",
+            b(!m.completed_integrator_step_not_needed),
+        ));
+        empty(w, me)
     }
 
     fn write_co_simulation_fmi3(&self, w: &mut W) -> io::Result<()> {
@@ -137,6 +155,12 @@ impl ModelDescription {
         empty(w, cs)
     }
 
+    /// The value reference of the state `v` is the derivative of (FMI 3.0's `derivative`
+    /// attribute names it by value reference).
+    fn derivative_vr(&self, v: &crate::ScalarVariable) -> Option<u32> {
+        v.derivative.map(|i| self.variables[i - 1].value_reference)
+    }
+
     /// The array that has the row `vr` as an element.
     fn array_of(&self, vr: u32) -> Option<&fmu_core::ArrayVariable> {
         self.arrays.iter().find(|a| a.elements.contains(&vr))
@@ -160,12 +184,7 @@ impl ModelDescription {
             let mut e = BytesStart::new(element);
             e.push_attribute(("valueReference", unknown.to_string().as_str()));
             if let Some(d) = &u.dependencies {
-                // Co-Simulation only: the continuous states are not knowns.
-                let s: Vec<String> = d
-                    .iter()
-                    .filter(|i| !self.model_structure.continuous.contains(i))
-                    .map(|i| vr(*i).to_string())
-                    .collect();
+                let s: Vec<String> = d.iter().map(|i| vr(*i).to_string()).collect();
                 e.push_attribute(("dependencies", s.join(" ").as_str()));
             }
             empty(w, e)?;
@@ -195,6 +214,7 @@ fn write_variable(
     w: &mut W,
     v: &crate::ScalarVariable,
     array: Option<(&fmu_core::ArrayVariable, &[&crate::ScalarVariable])>,
+    derivative: Option<u32>,
 ) -> io::Result<()> {
     let element = match v.typed {
         TypedAttributes::Real { .. } => "Float64",
@@ -248,6 +268,9 @@ fn write_variable(
             }
             if let Some(s) = start {
                 e.push_attribute(("start", real(*s).as_str()));
+            }
+            if let Some(d) = derivative {
+                e.push_attribute(("derivative", d.to_string().as_str()));
             }
             empty(w, e)
         }

@@ -35,7 +35,8 @@ def test_fmi3_fmu_validates(model):
     md2 = read_model_description(str(_fmu(model)))
     assert md.fmiVersion == "3.0"
     assert md.instantiationToken == md2.guid
-    assert md.coSimulation is not None and md.modelExchange is None
+    assert md.coSimulation is not None and md.modelExchange is not None
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
     independent = [v for v in md.modelVariables if v.causality == "independent"]
     assert [(v.name, v.valueReference) for v in independent] == [("time", TIME_VR)]
     # every FMI 2.0 variable, with the same value reference, type, causality and start, except
@@ -242,10 +243,10 @@ def test_wrong_state_and_bad_arguments_return_error_with_a_log(beam3):
     refused(lambda: d.fmi3EnterInitializationMode(c, False, 0.0, 0.0, False, 0.0),
             "fmi3EnterInitializationMode: Illegal call sequence")
     assert d.fmi3ExitInitializationMode(c) == FMI3_OK
-    # Step Mode: still no fmi3EnterStepMode (no Event Mode), no Event Mode, no ME
+    # Step Mode: still no fmi3EnterStepMode (no Event Mode), no Event Mode, no ME function
     refused(lambda: d.fmi3EnterStepMode(c), "fmi3EnterStepMode: Illegal call sequence")
-    refused(lambda: d.fmi3EnterEventMode(c), "no Event Mode")
-    refused(lambda: d.fmi3EnterContinuousTimeMode(c), "Model Exchange is not supported")
+    refused(lambda: d.fmi3EnterEventMode(c), "fmi3EnterEventMode: Illegal call sequence")
+    refused(lambda: d.fmi3EnterContinuousTimeMode(c), "fmi3EnterContinuousTimeMode: Illegal call sequence")
     one = (VR * 1)(beam3.vr("tip.position"))
     refused(lambda: d.fmi3GetFloat32(c, one, 1, (ctypes.c_float * 1)(), 1), "fmi3GetFloat32")
     # arguments: arrays counts, NULL pointers, unknown references, time, the step's flags
@@ -278,13 +279,17 @@ def test_refused_instantiations_log_and_return_null(beam3):
     k = len(beam3.messages)
     assert not beam3.instantiate(token="{00000000-0000-0000-0000-000000000000}")
     assert not beam3.instantiate(event_mode=True)
-    assert not d.fmi3InstantiateModelExchange(b"me", beam3.md.instantiationToken.encode(), None, False, False,
-                                              None, beam3.log)
+    assert not d.fmi3InstantiateModelExchange(b"me", b"{00000000-0000-0000-0000-000000000000}", None, False,
+                                              False, None, beam3.log)
     texts = [m[2] for m in beam3.errors_since(k)]
     assert len(texts) == 3
     assert "wrong instantiationToken" in texts[0]
     assert "no Event Mode" in texts[1]
-    assert "Model Exchange is not supported" in texts[2]
+    assert "fmi3InstantiateModelExchange: wrong instantiationToken" in texts[2]
+    me = d.fmi3InstantiateModelExchange(b"me", beam3.md.instantiationToken.encode(), None, False, False,
+                                        None, beam3.log)
+    assert me
+    d.fmi3FreeInstance(me)
 
 
 def test_fmu_state_round_trip_through_bytes(beam3):

@@ -89,18 +89,19 @@ def test_beam_derivative_evaluations(beam_fmu):
 
 
 def test_time_events_at_move_start_and_end(beam_fmu):
-    """Move of planner.T = 3 s from 0 s, a schedule entry at 3.2 s: fmpy records the outputs
-    twice at each time event (before and after the event update); those times are exactly
-    the start and end of the planner's move and the entry's start. Four modes keep CVode's
-    work small (the stiffness grows with the highest mode's frequency)."""
-    start = {"planner.schedule": "3.2:0.1", "model.modes": 4}
+    """Move of planner.T = 3 s from planner.t0 = 0.5 s, a schedule entry at 3.7 s: fmpy
+    records the outputs twice at each time event after the start (before and after the event
+    update); those times are exactly the start and end of the planner's move and the entry's
+    start. Four modes keep CVode's work small (the stiffness grows with the highest mode's
+    frequency)."""
+    start = {"planner.t0": 0.5, "planner.schedule": "3.7:0.1", "model.modes": 4}
     names = ("tip.position", "move.active", "move.count")
     me, _, _ = run_me(beam_fmu, names, start_values=start, output_interval=0.01)
     t = me["time"]
     events = sorted(set(t[1:][np.diff(t) == 0]))
     print(f"event times: {events}")
-    assert events == [0.0, 3.0, 3.2]
-    after = lambda s: me[s][np.searchsorted(t, 3.2, side="right") - 1]
+    assert events == [0.5, 3.5, 3.7]
+    after = lambda s: me[s][np.searchsorted(t, 3.7, side="right") - 1]
     assert after("move.count") == 2 and after("move.active")
     cs = run_cs(beam_fmu, names, start_values=start, output_interval=0.01)
     diff = np.max(np.abs(at(me, "tip.position", cs["time"]) - cs["tip.position"]))
@@ -130,3 +131,26 @@ def test_servo_states_match_co_simulation(servo_fmu):
     print(f"servo: max |x ME - CS| = {diff:.2e} m, CVode wall time {wall:.2f} s")
     assert abs(cs["cart.position"][-1] - 0.1) < 1e-3
     assert diff < 1e-7
+
+
+def fmi3(fmu):
+    return fmu.parent / "fmi3" / fmu.name
+
+
+def test_fmi3_model_exchange_matches_fmi3_co_simulation(beam_fmu, servo_fmu):
+    """The FMI 3.0 files are Model Exchange FMUs as well, from the same core: the beam's tip
+    on the default experiment and the servo's step response against their FMI 3.0
+    Co-Simulation; the move's end (3 s) is a time event (two rows)."""
+    for fmu, name, start, bound in (
+        (fmi3(beam_fmu), "tip.position", {}, 1e-8),
+        (fmi3(servo_fmu), "cart.position", {"ref.position": 0.1}, 1e-7),
+    ):
+        assert validate_fmu(str(fmu)) == []
+        me, wall, _ = run_me(fmu, (name,), start_values=start, output_interval=1e-3)
+        cs = run_cs(fmu, (name,), start_values=start, output_interval=1e-3)
+        diff = np.max(np.abs(at(me, name, cs["time"]) - cs[name]))
+        print(f"FMI 3.0 {fmu.stem}: max |{name} ME - CS| = {diff:.2e}, CVode wall time {wall:.2f} s")
+        assert diff < bound
+        if name == "tip.position":
+            t = me["time"]
+            assert 3.0 in set(t[1:][np.diff(t) == 0])

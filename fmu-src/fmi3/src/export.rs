@@ -23,7 +23,6 @@ macro_rules! export_fmi3 {
             use $crate::c_types::*;
             use $crate::ffi;
 
-            const ME: &str = "Model Exchange is not supported; this FMU is Co-Simulation only";
             const SE: &str = "Scheduled Execution is not supported; this FMU is Co-Simulation only";
             const CLOCKS: &str = "this FMU has no clocks";
             const NO_TYPE: &str = "this FMU has no variable of this type";
@@ -47,18 +46,18 @@ macro_rules! export_fmi3 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateModelExchange(
                 instance_name: Fmi3String,
-                _instantiation_token: Fmi3String,
+                instantiation_token: Fmi3String,
                 _resource_path: Fmi3String,
                 _visible: Fmi3Boolean,
-                _logging_on: Fmi3Boolean,
+                logging_on: Fmi3Boolean,
                 instance_environment: Fmi3InstanceEnvironment,
                 log_message: Option<LogMessageCallback>,
             ) -> Fmi3Instance {
                 unsafe {
-                    ffi::instantiate_unsupported(
-                        "fmi3InstantiateModelExchange",
-                        "Model Exchange",
+                    ffi::instantiate_model_exchange::<$model>(
                         instance_name,
+                        instantiation_token,
+                        logging_on,
                         instance_environment,
                         log_message,
                     )
@@ -170,11 +169,7 @@ macro_rules! export_fmi3 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(
-                    c,
-                    "fmi3EnterEventMode",
-                    "this FMU has no Event Mode (hasEventMode=\"false\")",
-                )
+                unsafe { ffi::enter_event_mode::<$model>(c) }
             }
 
             #[no_mangle]
@@ -710,99 +705,111 @@ macro_rules! export_fmi3 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
                 c: Fmi3Instance,
-                _discrete_states_need_update: *mut Fmi3Boolean,
-                _terminate_simulation: *mut Fmi3Boolean,
-                _nominals_changed: *mut Fmi3Boolean,
-                _values_changed: *mut Fmi3Boolean,
-                _next_event_time_defined: *mut Fmi3Boolean,
-                _next_event_time: *mut f64,
+                discrete_states_need_update: *mut Fmi3Boolean,
+                terminate_simulation: *mut Fmi3Boolean,
+                nominals_changed: *mut Fmi3Boolean,
+                values_changed: *mut Fmi3Boolean,
+                next_event_time_defined: *mut Fmi3Boolean,
+                next_event_time: *mut f64,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(
-                    c,
-                    "fmi3UpdateDiscreteStates",
-                    "this FMU has no Event Mode (hasEventMode=\"false\")",
-                )
+                unsafe {
+                    ffi::update_discrete_states::<$model>(
+                        c,
+                        discrete_states_need_update,
+                        terminate_simulation,
+                        nominals_changed,
+                        values_changed,
+                        next_event_time_defined,
+                        next_event_time,
+                    )
+                }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3EnterContinuousTimeMode", ME)
+                unsafe { ffi::enter_continuous_time_mode::<$model>(c) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
                 c: Fmi3Instance,
                 _no_set_fmu_state_prior: Fmi3Boolean,
-                _enter_event_mode: *mut Fmi3Boolean,
-                _terminate_simulation: *mut Fmi3Boolean,
+                enter_event_mode: *mut Fmi3Boolean,
+                terminate_simulation: *mut Fmi3Boolean,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3CompletedIntegratorStep", ME)
+                unsafe {
+                    ffi::completed_integrator_step::<$model>(
+                        c,
+                        enter_event_mode,
+                        terminate_simulation,
+                    )
+                }
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, _time: f64) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3SetTime", ME)
+            pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, time: f64) -> Fmi3StatusInt {
+                unsafe { ffi::set_time::<$model>(c, time) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetContinuousStates(
                 c: Fmi3Instance,
-                _x: *const f64,
-                _nx: usize,
+                x: *const f64,
+                nx: usize,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3SetContinuousStates", ME)
+                unsafe { ffi::set_continuous_states::<$model>(c, x, nx) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
                 c: Fmi3Instance,
-                _values: *mut f64,
-                _n: usize,
+                values: *mut f64,
+                n: usize,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3GetContinuousStateDerivatives", ME)
+                unsafe { ffi::get_derivatives::<$model>(c, values, n) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetEventIndicators(
                 c: Fmi3Instance,
-                _values: *mut f64,
-                _n: usize,
+                values: *mut f64,
+                n: usize,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3GetEventIndicators", ME)
+                unsafe { ffi::get_event_indicators::<$model>(c, values, n) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetContinuousStates(
                 c: Fmi3Instance,
-                _values: *mut f64,
-                _n: usize,
+                values: *mut f64,
+                n: usize,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3GetContinuousStates", ME)
+                unsafe { ffi::get_continuous_states::<$model>(c, values, n) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
                 c: Fmi3Instance,
-                _values: *mut f64,
-                _n: usize,
+                values: *mut f64,
+                n: usize,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3GetNominalsOfContinuousStates", ME)
+                unsafe { ffi::get_nominals::<$model>(c, values, n) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
                 c: Fmi3Instance,
-                _n: *mut usize,
+                n: *mut usize,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3GetNumberOfEventIndicators", ME)
+                unsafe { ffi::get_number::<$model>(c, false, n) }
             }
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
                 c: Fmi3Instance,
-                _n: *mut usize,
+                n: *mut usize,
             ) -> Fmi3StatusInt {
-                ffi::refuse::<$model>(c, "fmi3GetNumberOfContinuousStates", ME)
+                unsafe { ffi::get_number::<$model>(c, true, n) }
             }
 
             #[no_mangle]

@@ -19,9 +19,12 @@
 use std::borrow::Cow;
 use std::ffi::{c_char, CStr};
 
+use fmu_core::instance::continuous_states;
 use fmu_core::panic::catch;
 use fmu_core::variables::TIME_VALUE_REFERENCE;
-use fmu_core::{CallError, Category, Function, Instance, Logger, Model, Snapshot, Status};
+use fmu_core::{
+    CallError, Category, Function, Instance, Interface, Logger, Model, Snapshot, Status,
+};
 
 use crate::c_types::*;
 use crate::logger::CallbackSink;
@@ -46,7 +49,7 @@ pub fn guard<M: Model>(
         // SAFETY: by the FMI contract `c` came from `instantiate_co_simulation::<M>` and is
         // not freed; the reference lives only inside this closure.
         let inst = unsafe { &mut *ptr };
-        if !f.allowed_in(inst.state()) {
+        if !(f.belongs_to(inst.interface()) && f.allowed_in(inst.state())) {
             return Err(CallError::IllegalCallSequence {
                 function: name,
                 state: inst.state(),
@@ -265,8 +268,70 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     result.unwrap_or(std::ptr::null_mut())
 }
 
-/// `fmi3InstantiateModelExchange` / `fmi3InstantiateScheduledExecution`: always NULL, the
-/// reason logged when a logger is given.
+/// `fmi3InstantiateModelExchange`: a Model Exchange instance (the Model Exchange state
+/// machine of the core: Event Mode, Continuous-Time Mode), NULL on any refusal (logged when a
+/// logger is given) or when the model has no continuous states.
+pub unsafe fn instantiate_model_exchange<M: Model>(
+    instance_name: Fmi3String,
+    instantiation_token: Fmi3String,
+    logging_on: Fmi3Boolean,
+    instance_environment: Fmi3InstanceEnvironment,
+    log_message: Option<LogMessageCallback>,
+) -> Fmi3Instance {
+    const NAME: &str = "fmi3InstantiateModelExchange";
+    if continuous_states::<M>().is_empty() {
+        // SAFETY: the contract of this function.
+        return unsafe {
+            instantiate_unsupported(
+                NAME,
+                "Model Exchange",
+                instance_name,
+                instance_environment,
+                log_message,
+            )
+        };
+    }
+    let result = catch(|| {
+        // SAFETY: NULL checked inside; NUL-terminated by contract.
+        let name = match unsafe { c_str(instance_name, "instanceName") } {
+            Ok(n) => n.unwrap_or("?").to_owned(),
+            Err(e) => {
+                let sink = CallbackSink::new(log_message, instance_environment, "");
+                Logger::new(Box::new(sink), true).error(&format!("{NAME}: {e}"));
+                return std::ptr::null_mut();
+            }
+        };
+        let sink = CallbackSink::new(log_message, instance_environment, &name);
+        let logger = Logger::new(Box::new(sink), logging_on != FMI3_FALSE);
+        let expected = M::DEFINITION.guid();
+        // SAFETY: NULL checked inside; NUL-terminated by contract.
+        match unsafe { c_str(instantiation_token, "instantiationToken") } {
+            Ok(Some(g)) if g == expected => {}
+            Ok(g) => {
+                logger.error(&format!(
+                    "{NAME}: wrong instantiationToken {:?}, this FMU has {expected}",
+                    g.unwrap_or("(not UTF-8)")
+                ));
+                return std::ptr::null_mut();
+            }
+            Err(e) => {
+                logger.error(&format!("{NAME}: {e}"));
+                return std::ptr::null_mut();
+            }
+        }
+        let inst = Box::new(Instance::<M>::new_for(
+            Interface::ModelExchange,
+            logger,
+            expected,
+        ));
+        Box::into_raw(inst).cast()
+    });
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3InstantiateModelExchange` of a model without states, and
+/// `fmi3InstantiateScheduledExecution`: always NULL, the reason logged when a logger is
+/// given.
 pub unsafe fn instantiate_unsupported(
     function: &'static str,
     interface: &'static str,
@@ -282,7 +347,7 @@ pub unsafe fn instantiate_unsupported(
         };
         let sink = CallbackSink::new(log_message, instance_environment, &name);
         Logger::new(Box::new(sink), true).error(&format!(
-            "{function}: {interface} is not supported; this FMU is Co-Simulation only"
+            "{function}: {interface} is not supported by this FMU"
         ));
     });
     std::ptr::null_mut()
@@ -812,5 +877,242 @@ pub unsafe fn do_step<M: Model>(
             *last_successful_time = inst.time();
         }
         result
+    })
+}
+
+/// Write `x` through `p` when `p` is not NULL (FMI 3.0 output arguments), else refuse naming
+/// `arg`.
+unsafe fn put<T>(p: *mut T, x: T, arg: &'static str) -> Result<(), CallError> {
+    if p.is_null() {
+        return Err(CallError::NullPointer(arg));
+    }
+    // SAFETY: non-null and writable by contract.
+    unsafe { *p = x };
+    Ok(())
+}
+
+fn flag(b: bool) -> Fmi3Boolean {
+    if b {
+        FMI3_TRUE
+    } else {
+        FMI3_FALSE
+    }
+}
+
+/// `fmi3EnterEventMode` (Model Exchange).
+pub unsafe fn enter_event_mode<M: Model>(c: Fmi3Instance) -> Fmi3StatusInt {
+    guard::<M>(c, "fmi3EnterEventMode", Function::EnterEventMode, |inst| {
+        inst.enter_event_mode().map(|_| Status::Ok)
+    })
+}
+
+/// `fmi3UpdateDiscreteStates`: one update settles the events of the current time.
+pub unsafe fn update_discrete_states<M: Model>(
+    c: Fmi3Instance,
+    discrete_states_need_update: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+    nominals_changed: *mut Fmi3Boolean,
+    values_changed: *mut Fmi3Boolean,
+    next_event_time_defined: *mut Fmi3Boolean,
+    next_event_time: *mut f64,
+) -> Fmi3StatusInt {
+    guard::<M>(
+        c,
+        "fmi3UpdateDiscreteStates",
+        Function::NewDiscreteStates,
+        |inst| {
+            let outs = [
+                (discrete_states_need_update, "discreteStatesNeedUpdate"),
+                (terminate_simulation, "terminateSimulation"),
+                (nominals_changed, "nominalsOfContinuousStatesChanged"),
+                (values_changed, "valuesOfContinuousStatesChanged"),
+                (next_event_time_defined, "nextEventTimeDefined"),
+            ];
+            for (p, arg) in outs {
+                if p.is_null() {
+                    return Err(CallError::NullPointer(arg));
+                }
+            }
+            if next_event_time.is_null() {
+                return Err(CallError::NullPointer("nextEventTime"));
+            }
+            let (update, status) = inst.new_discrete_states()?;
+            // SAFETY: every pointer checked non-null above; writable by contract.
+            unsafe {
+                put(discrete_states_need_update, FMI3_FALSE, "")?;
+                put(terminate_simulation, flag(update.terminate_simulation), "")?;
+                put(nominals_changed, FMI3_FALSE, "")?;
+                put(
+                    values_changed,
+                    flag(update.values_of_continuous_states_changed),
+                    "",
+                )?;
+                put(
+                    next_event_time_defined,
+                    flag(update.next_event_time.is_some()),
+                    "",
+                )?;
+                put(next_event_time, update.next_event_time.unwrap_or(0.0), "")?;
+            }
+            Ok(status)
+        },
+    )
+}
+
+/// `fmi3EnterContinuousTimeMode`.
+pub unsafe fn enter_continuous_time_mode<M: Model>(c: Fmi3Instance) -> Fmi3StatusInt {
+    guard::<M>(
+        c,
+        "fmi3EnterContinuousTimeMode",
+        Function::EnterContinuousTimeMode,
+        |inst| inst.enter_continuous_time_mode().map(|_| Status::Ok),
+    )
+}
+
+/// `fmi3CompletedIntegratorStep`: no step event, no termination.
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: Fmi3Instance,
+    enter_event_mode: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+) -> Fmi3StatusInt {
+    guard::<M>(
+        c,
+        "fmi3CompletedIntegratorStep",
+        Function::CompletedIntegratorStep,
+        |_| {
+            if terminate_simulation.is_null() {
+                return Err(CallError::NullPointer("terminateSimulation"));
+            }
+            // SAFETY: checked or checked inside; writable by contract.
+            unsafe {
+                put(enter_event_mode, FMI3_FALSE, "enterEventMode")?;
+                put(terminate_simulation, FMI3_FALSE, "terminateSimulation")?;
+            }
+            Ok(Status::Ok)
+        },
+    )
+}
+
+/// `fmi3SetTime`.
+pub unsafe fn set_time<M: Model>(c: Fmi3Instance, time: f64) -> Fmi3StatusInt {
+    guard::<M>(c, "fmi3SetTime", Function::SetTime, |inst| {
+        inst.set_time(time).map(|_| Status::Ok)
+    })
+}
+
+/// `fmi3SetContinuousStates`.
+pub unsafe fn set_continuous_states<M: Model>(
+    c: Fmi3Instance,
+    x: *const f64,
+    nx: usize,
+) -> Fmi3StatusInt {
+    guard::<M>(
+        c,
+        "fmi3SetContinuousStates",
+        Function::SetContinuousStates,
+        |inst| {
+            // SAFETY: valid for nx elements by contract.
+            let x = unsafe { slice(x, nx, "continuousStates")? };
+            inst.set_continuous_states(x).map(|_| Status::Ok)
+        },
+    )
+}
+
+/// The body of the getters of an array of the model's length.
+unsafe fn get_array<M: Model>(
+    c: Fmi3Instance,
+    name: &'static str,
+    f: Function,
+    out: *mut f64,
+    n: usize,
+    get: fn(&Instance<M>, &mut [f64]) -> Result<(), CallError>,
+) -> Fmi3StatusInt {
+    guard::<M>(c, name, f, |inst| {
+        // SAFETY: valid for n elements by contract.
+        let out = unsafe { slice_mut(out, n, "values")? };
+        get(inst, out).map(|_| Status::Ok)
+    })
+}
+
+/// `fmi3GetContinuousStateDerivatives`.
+pub unsafe fn get_derivatives<M: Model>(c: Fmi3Instance, out: *mut f64, n: usize) -> Fmi3StatusInt {
+    // SAFETY: the contract of this function.
+    unsafe {
+        get_array::<M>(
+            c,
+            "fmi3GetContinuousStateDerivatives",
+            Function::GetDerivatives,
+            out,
+            n,
+            Instance::get_derivatives,
+        )
+    }
+}
+
+/// `fmi3GetContinuousStates`.
+pub unsafe fn get_continuous_states<M: Model>(
+    c: Fmi3Instance,
+    out: *mut f64,
+    n: usize,
+) -> Fmi3StatusInt {
+    // SAFETY: the contract of this function.
+    unsafe {
+        get_array::<M>(
+            c,
+            "fmi3GetContinuousStates",
+            Function::GetContinuousStates,
+            out,
+            n,
+            Instance::get_continuous_states,
+        )
+    }
+}
+
+/// `fmi3GetNominalsOfContinuousStates`.
+pub unsafe fn get_nominals<M: Model>(c: Fmi3Instance, out: *mut f64, n: usize) -> Fmi3StatusInt {
+    // SAFETY: the contract of this function.
+    unsafe {
+        get_array::<M>(
+            c,
+            "fmi3GetNominalsOfContinuousStates",
+            Function::GetNominals,
+            out,
+            n,
+            Instance::get_nominals,
+        )
+    }
+}
+
+/// `fmi3GetEventIndicators` (none: `n` must be 0).
+pub unsafe fn get_event_indicators<M: Model>(
+    c: Fmi3Instance,
+    out: *mut f64,
+    n: usize,
+) -> Fmi3StatusInt {
+    // SAFETY: the contract of this function.
+    unsafe {
+        get_array::<M>(
+            c,
+            "fmi3GetEventIndicators",
+            Function::GetContinuousStates,
+            out,
+            n,
+            Instance::get_event_indicators,
+        )
+    }
+}
+
+/// `fmi3GetNumberOfContinuousStates` (`which = true`) or `fmi3GetNumberOfEventIndicators`.
+pub unsafe fn get_number<M: Model>(c: Fmi3Instance, states: bool, n: *mut usize) -> Fmi3StatusInt {
+    let name = if states {
+        "fmi3GetNumberOfContinuousStates"
+    } else {
+        "fmi3GetNumberOfEventIndicators"
+    };
+    guard::<M>(c, name, Function::GetNominals, |inst| {
+        let count = if states { inst.state_count() } else { 0 };
+        // SAFETY: checked inside; writable by contract.
+        unsafe { put(n, count, "number")? };
+        Ok(Status::Ok)
     })
 }
