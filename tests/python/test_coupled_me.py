@@ -19,6 +19,7 @@ from conftest import ROOT, _fmu
 
 sys.path.insert(0, str(ROOT / "examples"))
 import coupled  # noqa: E402
+import fmuslave  # noqa: E402
 
 BEAM = {**coupled.BEAM_COUPLED, "planner.T": 1.0, "model.modes": 4}
 SERVO = {"servo.bandwidth": 2000.0}
@@ -39,7 +40,9 @@ class Me:
         self.fmu = FMU2Model(guid=self.md.guid, unzipDirectory=extract(str(path)),
                              modelIdentifier=self.md.modelExchange.modelIdentifier,
                              instanceName=path.stem)
-        self.fmu.instantiate()
+        # callbacks of its own: fmpy's default logger proxy may point at freed callbacks
+        self.callbacks = fmuslave.callbacks()
+        self.fmu.instantiate(callbacks=self.callbacks)
         self.fmu.setupExperiment(startTime=0.0, stopTime=STOP)
         for name, value in params.items():
             v = self.vrs[name]

@@ -9,12 +9,19 @@ own step count is not reachable through simulate_fmu)."""
 
 import time
 
+import sys
+
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Model
 from fmpy.validation import validate_fmu
 
-from conftest import _fmu
+from conftest import ROOT, _fmu
+
+sys.path.insert(0, str(ROOT / "examples"))
+import fmuslave  # noqa: E402
 
 RTOL = 1e-10
 # The paper's Example 2 (Sec. 6.1): a non-constant flat output before the move.
@@ -110,15 +117,29 @@ def test_time_events_at_move_start_and_end(beam_fmu):
 
 
 def test_beam_refuses_more_modes_than_declared(beam_fmu):
-    with pytest.raises(Exception):
-        run_me(beam_fmu, ("tip.position",), start_values={"model.modes": 33,
-                                                          "model.elements": 10},
-               stop_time=0.1)
-    # Co-Simulation takes them
-    cs = run_cs(beam_fmu, ("tip.position",), start_values={"model.modes": 33,
-                                                           "model.elements": 10},
-                stop_time=0.01)
-    assert np.all(np.isfinite(cs["tip.position"]))
+    """model.modes = 33 > 32: exit of initialization of a Model Exchange instance fails naming
+    model.modes; Co-Simulation takes them. The instances get callbacks of their own
+    (examples/fmuslave.py): fmpy's default logger proxy may point at the freed callbacks of an
+    earlier test's instances, and this call logs an error."""
+    messages = []
+    md = read_model_description(str(beam_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    me = FMU2Model(guid=md.guid, unzipDirectory=extract(str(beam_fmu)),
+                   modelIdentifier=md.modelExchange.modelIdentifier, instanceName="me")
+    me.instantiate(callbacks=fmuslave.callbacks(messages))
+    me.setupExperiment(startTime=0.0)
+    me.setInteger([vr["model.modes"], vr["model.elements"]], [33, 10])
+    me.enterInitializationMode()
+    with pytest.raises(FMICallException):
+        me.exitInitializationMode()
+    assert any("model.modes" in m[2] and "at most 32" in m[2] for m in messages), messages
+    me.freeInstance()
+    unit = fmuslave.Unit(beam_fmu)
+    cs = unit.instance("cs", {"model.modes": 33, "model.elements": 10}, stop=0.01)
+    cs.step(1e-3)
+    assert np.isfinite(cs.reals(["tip.position"])[0])
+    cs.free()
+    unit.close()
 
 
 def test_servo_states_match_co_simulation(servo_fmu):
