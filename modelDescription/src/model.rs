@@ -176,9 +176,6 @@ pub struct ModelStructure {
     /// `<Derivatives>`: the state derivatives in table order (the order of the continuous
     /// state vector), with their dependencies on states and inputs.
     pub derivatives: Vec<Unknown>,
-    /// 1-based indices of the continuous states and of their derivatives (what only Model
-    /// Exchange knows of; the FMI 3.0 Co-Simulation document leaves them out of its structure).
-    pub continuous: Vec<usize>,
     /// `<InitialUnknowns>`.
     pub initial_unknowns: Vec<Unknown>,
 }
@@ -236,7 +233,6 @@ fn model_structure(def: &ModelDefinition) -> Result<ModelStructure, TableError> 
     let mut derivatives = Vec::new();
     let mut initial_unknowns = Vec::new();
     let states: Vec<u32> = def.variables.iter().filter_map(|v| v.derivative).collect();
-    let mut continuous = Vec::new();
     for (k, v) in def.variables.iter().enumerate() {
         let idx = k + 1;
         if v.causality == Causality::Output {
@@ -252,9 +248,6 @@ fn model_structure(def: &ModelDefinition) -> Result<ModelStructure, TableError> 
             });
         }
         let is_continuous = v.derivative.is_some() || states.contains(&v.value_reference);
-        if is_continuous {
-            continuous.push(idx);
-        }
         let calculated = matches!(v.initial, Some(Initial::Approx | Initial::Calculated));
         let initial_unknown = match v.causality {
             Causality::Output => calculated,
@@ -271,7 +264,6 @@ fn model_structure(def: &ModelDefinition) -> Result<ModelStructure, TableError> 
     Ok(ModelStructure {
         outputs,
         derivatives,
-        continuous,
         initial_unknowns,
     })
 }

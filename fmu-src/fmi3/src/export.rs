@@ -23,7 +23,7 @@ macro_rules! export_fmi3 {
             use $crate::c_types::*;
             use $crate::ffi;
 
-            const SE: &str = "Scheduled Execution is not supported; this FMU is Co-Simulation only";
+            const SE: &str = "Scheduled Execution is not supported by this FMU";
             const CLOCKS: &str = "this FMU has no clocks";
             const NO_TYPE: &str = "this FMU has no variable of this type";
             const NO_CONFIG: &str = "this FMU has no structural parameters";

@@ -10,8 +10,8 @@
 //! # Safety
 //!
 //! Every `pub unsafe fn` here has the contract of the FMI 3.0 C function of the same name:
-//! `c` is NULL or a pointer returned by [`instantiate_co_simulation`] for the same `M` and not
-//! yet freed; every array pointer is NULL or valid for the number of elements given; strings
+//! `c` is NULL or a pointer returned by [`instantiate_co_simulation`] or
+//! [`instantiate_model_exchange`] for the same `M` and not yet freed; every array pointer is NULL or valid for the number of elements given; strings
 //! are NUL-terminated; FMU state pointers are NULL or were returned by this FMU for the same
 //! `M` and not freed.
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
@@ -46,7 +46,7 @@ pub fn guard<M: Model>(
     }
     let ptr = c.cast::<Instance<M>>();
     let result = catch(|| {
-        // SAFETY: by the FMI contract `c` came from `instantiate_co_simulation::<M>` and is
+        // SAFETY: by the FMI contract `c` came from an instantiation for `M` and is
         // not freed; the reference lives only inside this closure.
         let inst = unsafe { &mut *ptr };
         if !(f.belongs_to(inst.interface()) && f.allowed_in(inst.state())) {
@@ -98,7 +98,7 @@ pub fn refuse<M: Model>(c: Fmi3Instance, name: &'static str, reason: &str) -> Fm
     }
     let ptr = c.cast::<Instance<M>>();
     let _ = catch(|| {
-        // SAFETY: by the FMI contract `c` came from `instantiate_co_simulation::<M>` and is
+        // SAFETY: by the FMI contract `c` came from an instantiation for `M` and is
         // not freed.
         let inst = unsafe { &*ptr };
         inst.logger.error(&format!("{name}: {reason}"));
@@ -358,7 +358,7 @@ pub unsafe fn free_instance<M: Model>(c: Fmi3Instance) {
     if c.is_null() {
         return;
     }
-    // SAFETY: `c` came from `instantiate_co_simulation::<M>` and is freed exactly once (FMI
+    // SAFETY: `c` came from an instantiation for `M` and is freed exactly once (FMI
     // contract).
     let inst = unsafe { Box::from_raw(c.cast::<Instance<M>>()) };
     let _ = catch(move || drop(inst));
@@ -431,7 +431,7 @@ pub unsafe fn enter_step_mode<M: Model>(c: Fmi3Instance) -> Fmi3StatusInt {
     }
     let ptr = c.cast::<Instance<M>>();
     let _ = catch(|| {
-        // SAFETY: by the FMI contract `c` came from `instantiate_co_simulation::<M>` and is
+        // SAFETY: by the FMI contract `c` came from an instantiation for `M` and is
         // not freed.
         let inst = unsafe { &*ptr };
         let e = CallError::IllegalCallSequence {

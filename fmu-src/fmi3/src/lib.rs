@@ -1,4 +1,4 @@
-//! The FMI 3.0 Co-Simulation glue: the C types of the standard's headers, the `extern "C"`
+//! The FMI 3.0 Co-Simulation and Model Exchange glue: the C types of the standard's headers, the `extern "C"`
 //! entry points ([`export_fmi3!`]) and the importer's `fmi3LogMessageCallback`, on top of the
 //! version-independent core (crate `fmu_core`), beside the FMI 2.0 glue (crate `fmi2`) and on
 //! the same [`fmu_core::Instance`]. This crate, the FMI 2.0 glue and the shims alone hold
