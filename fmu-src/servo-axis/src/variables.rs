@@ -176,7 +176,9 @@ z' = (v_cmd - v) + (F - F_cmd) / K_v (anti-windup). Tuning from servo.bandwidth 
 q = sqrt(c / (m omega)), K_p = 4 omega / (3 + q), K_v = 9 m omega - c, K_i = 4 m omega^2 (3 + q), k_a = m, k_vff = 1, which places \
 the poles of the linear error dynamics at -omega, -4 omega, -4 omega. Inside a communication step \
 the reference is integrated from ref.acceleration (plus its input derivatives) and the state by \
-classical RK4 with substeps of at most 0.05 / lambda, lambda the fastest closed-loop rate bound.</p>";
+classical RK4 with substeps of at most 0.05 / lambda, lambda the fastest closed-loop rate bound. \
+As a Model Exchange FMU (FMI 2.0 and 3.0) its continuous states are cart.position, cart.velocity \
+and servo.integral z, integrated by the importer.</p>";
 
 /// The model's static definition.
 pub static DEFINITION: ModelDefinition = ModelDefinition {
