@@ -27,7 +27,7 @@
 //! A move from a running flat output `y0` to rest at `y_T` ([`Base::Blend`], the planner's
 //! product form `y = y0 psi + y_T (1 - psi)`, `psi = 1 - Phi`) is still linear in the
 //! weights: the move's flat output is `Phi(xi) g(t)` with `g = y_T - y0`, whose derivatives
-//! come from Leibniz' rule on the same grid ([`Grid::product_contributions`]). Two rewritings
+//! come from Leibniz' rule on the same derivative grid. Two rewritings
 //! keep that program as well conditioned as a move's from rest: on the feasible set `sum_j a_j
 //! Phi_j(1) = 1`, a part `theta` (the plain transition at the point) of the base's rates is
 //! written through the normalization, so that every row vanishes toward both ends; and the
