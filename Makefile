@@ -93,10 +93,11 @@ perf: venv fmu
 	$(PY) tests/perf/side_by_side.py --json out/perf.json
 	$(PY) tests/perf/scaling.py
 
-# The long call-sequence fuzz of docs/RELIABILITY.md (about 1e6 FMI 2.0 calls and 1e6 FMI 3.0 calls on
-# both FMI 3.0 FMUs, in parallel; about 5 minutes).
+# The long call-sequence fuzz of docs/RELIABILITY.md (about 1e6 FMI 2.0 calls and 1e6 FMI 3.0
+# Co-Simulation calls on both FMI 3.0 FMUs, and the FMI 3.0 Model Exchange run until 1e6 calls on
+# Model Exchange instances, in parallel; about 6 minutes).
 fuzz-long: fmu
-	FMU_FUZZ_CALLS=1000000 FMU_FUZZ_SEED=1 $(CARGO) test -p fmu-e2e --release --test call_fuzz -- --nocapture
+	FMU_FUZZ_CALLS=1000000 FMU_FUZZ_ME_CALLS=1000000 FMU_FUZZ_SEED=1 $(CARGO) test -p fmu-e2e --release --test call_fuzz -- --nocapture
 
 clean:
 	rm -rf target out $(VENV)

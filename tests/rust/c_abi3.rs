@@ -4,7 +4,9 @@
 //! `logStatusError`, the instance name as prefix) and leave the process, and for refused
 //! arguments the instance, unchanged; the arrays `shape.w` and `shape.v` need `nValues` equal
 //! to their 11 elements and match the FMI 2.0 FMU's scalars bitwise; FMU states round-trip
-//! bitwise and corrupted blobs are refused.
+//! bitwise and corrupted blobs are refused. The Model Exchange instances refuse NULL
+//! pointers, calls out of their modes, a wrong number of states, non-finite states and times
+//! before the start, and a Co-Simulation instance every Model Exchange function.
 //!
 //! Not here: a panic inside the model through this ABI. Neither model panics on any input
 //! (that is what the fuzz and the adversarial suite check), so the panic boundary of the FMI
@@ -143,32 +145,21 @@ fn instantiation_refuses_bad_arguments_with_a_logged_reason() {
     refused(None, Some(guid), 0, &[], "instanceName");
     refused(Some(c"x"), Some(guid), 1, &[], "eventModeUsed");
     refused(Some(c"x"), Some(guid), 0, &[100], "intermediate");
-    // Model Exchange and Scheduled Execution are not provided: NULL, the reason logged.
-    type InstantiateMe = unsafe extern "C" fn(
-        CStrPtr,
-        CStrPtr,
-        CStrPtr,
-        u8,
-        u8,
-        *mut c_void,
-        Option<LogMessage>,
-    ) -> Inst;
-    log.lock().unwrap().clear();
-    let token = std::ffi::CString::new(guid).unwrap();
-    // SAFETY: valid strings and callback.
-    let c = unsafe {
-        f.f::<InstantiateMe>("fmi3InstantiateModelExchange")(
-            c"me".as_ptr(),
-            token.as_ptr(),
-            null(),
-            0,
-            0,
-            env,
-            Some(fmu_e2e::abi3::record),
-        )
+    // Model Exchange refuses the same bad arguments: NULL, the reason logged.
+    let refused_me = |name: Option<&std::ffi::CStr>, token, needle: &str| {
+        log.lock().unwrap().clear();
+        let c = f.instantiate_me_raw(name, token, env, Some(fmu_e2e::abi3::record));
+        assert!(c.is_null(), "Model Exchange accepted: {needle}");
+        let l = log.lock().unwrap();
+        assert!(
+            l.iter()
+                .any(|(st, cat, m)| *st == ERROR && cat == "logStatusError" && m.contains(needle)),
+            "Model Exchange, {needle}: {l:?}"
+        );
     };
-    assert!(c.is_null());
-    assert!(log.lock().unwrap()[0].2.contains("Model Exchange"));
+    refused_me(Some(c"x"), Some("{nope}"), "instantiationToken");
+    refused_me(Some(c"x"), None, "instantiationToken");
+    refused_me(None, Some(guid), "instanceName");
     // A NULL logger is allowed: errors are then not reported, and nothing crashes.
     let c = f.instantiate_raw(Some(c"quiet"), Some(guid), 0, &[], null_mut(), None);
     assert!(!c.is_null());
@@ -257,8 +248,7 @@ fn wrong_states_are_illegal_call_sequences() {
         "fmi3ExitInitializationMode",
     );
     illegal(inst.call0("fmi3EnterStepMode"), "fmi3EnterStepMode");
-    assert_eq!(inst.call0("fmi3EnterEventMode"), ERROR);
-    assert!(inst.last_error().contains("Event Mode"));
+    illegal(inst.call0("fmi3EnterEventMode"), "fmi3EnterEventMode");
     assert_eq!(inst.enter_init(0.0, Some(4.0)), OK);
     illegal(inst.enter_init(0.0, None), "fmi3EnterInitializationMode");
     illegal(inst.step(0.0, H).0, "fmi3DoStep");
@@ -539,4 +529,220 @@ fn servo_axis_refuses_the_same_bad_calls() {
     let fresh = f.instantiate_initialized();
     assert_eq!(fresh.set_real(f.vr("ref.position"), 0.2), OK);
     assert_eq!(record(&inst, 0.0, 200), record(&fresh, 0.0, 200));
+}
+
+/// `fmi3GetNumberOfContinuousStates` of a live instance (asserts OK).
+fn state_count(f: &Fmu3, c: Inst) -> usize {
+    let mut n = usize::MAX;
+    // SAFETY: a live instance, a valid out-pointer.
+    let st = unsafe { f.f::<GetNumber>("fmi3GetNumberOfContinuousStates")(c, &mut n) };
+    assert_eq!(st, OK, "fmi3GetNumberOfContinuousStates");
+    n
+}
+
+/// The continuous states, their derivatives and every other Float64 value of a Model Exchange
+/// instance in Continuous-Time Mode (bits).
+fn me_snapshot(f: &Fmu3, inst: &Instance3<'_>, nx: usize) -> Vec<u64> {
+    let mut x = vec![f64::NAN; 2 * nx];
+    // SAFETY: a live instance; arrays of nx values.
+    unsafe {
+        assert_eq!(
+            f.f::<GetArray>("fmi3GetContinuousStates")(inst.c, x.as_mut_ptr(), nx),
+            OK
+        );
+        assert_eq!(
+            f.f::<GetArray>("fmi3GetContinuousStateDerivatives")(inst.c, x[nx..].as_mut_ptr(), nx),
+            OK
+        );
+    }
+    let (vrs, n) = observed(f);
+    let (st, v) = inst.get_f64(&vrs, n);
+    assert_eq!(st, OK);
+    x.extend(v);
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+#[test]
+fn model_exchange_bad_calls_are_errors_and_change_nothing() {
+    for f in [beam(), Fmu3::servo()] {
+        let inst = f.instantiate_me();
+        let c = inst.c;
+        let nx = state_count(f, c);
+        assert!(nx > 0);
+        let name = &f.description.model_identifier;
+        let illegal = |st: i32, what: &str| {
+            assert_eq!(st, ERROR, "{name}: {what}");
+            let m = inst.last_error();
+            assert!(
+                m.contains(what) && m.contains("Illegal call sequence"),
+                "{name}: {m}"
+            );
+        };
+        let mut x = vec![0.0; nx + 1];
+        let (mut a, mut b) = (0u8, 0u8);
+        let mut flags = [0u8; 5];
+        let mut next = 0.0;
+        // SAFETY: a live instance; arrays valid for the lengths passed, NULL where probed.
+        unsafe {
+            let set_time = f.f::<SetTime>("fmi3SetTime");
+            let set_x = f.f::<SetArray>("fmi3SetContinuousStates");
+            let get_x = f.f::<GetArray>("fmi3GetContinuousStates");
+            let get_d = f.f::<GetArray>("fmi3GetContinuousStateDerivatives");
+            let get_n = f.f::<GetArray>("fmi3GetNominalsOfContinuousStates");
+            let get_z = f.f::<GetArray>("fmi3GetEventIndicators");
+            let update = f.f::<UpdateDiscrete>("fmi3UpdateDiscreteStates");
+            let completed = f.f::<Completed>("fmi3CompletedIntegratorStep");
+            let number = f.f::<GetNumber>("fmi3GetNumberOfContinuousStates");
+            // NULL instance.
+            assert_eq!(set_time(null_mut(), 0.0), ERROR);
+            assert_eq!(set_x(null_mut(), x.as_ptr(), nx), ERROR);
+            assert_eq!(get_d(null_mut(), x.as_mut_ptr(), nx), ERROR);
+            assert_eq!(number(null_mut(), &mut 0), ERROR);
+            assert_eq!(completed(null_mut(), 0, &mut a, &mut b), ERROR);
+            // Wrong modes: Instantiated.
+            illegal(set_time(c, 0.0), "fmi3SetTime");
+            illegal(
+                get_d(c, x.as_mut_ptr(), nx),
+                "fmi3GetContinuousStateDerivatives",
+            );
+            illegal(
+                inst.call0("fmi3EnterContinuousTimeMode"),
+                "fmi3EnterContinuousTimeMode",
+            );
+            illegal(inst.call0("fmi3EnterEventMode"), "fmi3EnterEventMode");
+            illegal(inst.call0("fmi3EnterStepMode"), "fmi3EnterStepMode");
+            assert_eq!(
+                get_n(c, x.as_mut_ptr(), nx),
+                OK,
+                "{name}: nominals when instantiated"
+            );
+            assert!(x[..nx].iter().all(|v| *v > 0.0));
+            assert_eq!(inst.enter_init(0.5, None), OK);
+            illegal(set_x(c, x.as_ptr(), nx), "fmi3SetContinuousStates");
+            assert_eq!(inst.call0("fmi3ExitInitializationMode"), OK);
+            // Event Mode: no states set, no integrator step, no steps.
+            illegal(set_x(c, x.as_ptr(), nx), "fmi3SetContinuousStates");
+            illegal(
+                completed(c, 0, &mut a, &mut b),
+                "fmi3CompletedIntegratorStep",
+            );
+            illegal(inst.step(0.5, H).0, "fmi3DoStep");
+            // NULL out-pointers of the event update, each named.
+            for (k, arg) in [
+                "discreteStatesNeedUpdate",
+                "terminateSimulation",
+                "nominalsOfContinuousStatesChanged",
+                "valuesOfContinuousStatesChanged",
+                "nextEventTimeDefined",
+                "nextEventTime",
+            ]
+            .iter()
+            .enumerate()
+            {
+                let [p0, p1, p2, p3, p4] = &mut flags;
+                let mut ptr = [p0 as *mut u8, p1, p2, p3, p4];
+                if k < 5 {
+                    ptr[k] = null_mut();
+                }
+                let t = if k == 5 {
+                    null_mut()
+                } else {
+                    &mut next as *mut f64
+                };
+                assert_eq!(
+                    update(c, ptr[0], ptr[1], ptr[2], ptr[3], ptr[4], t),
+                    ERROR,
+                    "{arg}"
+                );
+                assert!(
+                    inst.last_error().contains(arg),
+                    "{name}: {}",
+                    inst.last_error()
+                );
+            }
+            let [p0, p1, p2, p3, p4] = &mut flags;
+            assert_eq!(update(c, p0, p1, p2, p3, p4, &mut next), OK);
+            assert_eq!(inst.call0("fmi3EnterContinuousTimeMode"), OK);
+            let reference = me_snapshot(f, &inst, nx);
+            // Continuous-Time Mode: wrong nx, NULL arrays, non-finite states, bad times.
+            for n in [0, nx - 1, nx + 1] {
+                assert_eq!(set_x(c, x.as_ptr(), n), ERROR, "{name}: nx {n}");
+                assert!(
+                    inst.last_error().contains(&nx.to_string()),
+                    "{}",
+                    inst.last_error()
+                );
+                assert_eq!(get_x(c, x.as_mut_ptr(), n), ERROR, "{name}: nx {n}");
+                assert_eq!(get_d(c, x.as_mut_ptr(), n), ERROR, "{name}: nx {n}");
+                assert_eq!(get_n(c, x.as_mut_ptr(), n), ERROR, "{name}: nx {n}");
+            }
+            assert_eq!(
+                get_z(c, x.as_mut_ptr(), 1),
+                ERROR,
+                "{name}: no event indicators"
+            );
+            assert_eq!(get_z(c, null_mut(), 0), OK, "{name}: zero event indicators");
+            assert_eq!(set_x(c, null(), nx), ERROR);
+            assert_eq!(get_x(c, null_mut(), nx), ERROR);
+            assert_eq!(get_d(c, null_mut(), nx), ERROR);
+            assert_eq!(number(c, null_mut()), ERROR);
+            assert_eq!(completed(c, 0, null_mut(), &mut b), ERROR);
+            assert_eq!(completed(c, 0, &mut a, null_mut()), ERROR);
+            let mut bad = vec![0.0; nx];
+            for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                bad[nx - 1] = v;
+                assert_eq!(set_x(c, bad.as_ptr(), nx), ERROR, "{name}: state {v}");
+            }
+            for t in [f64::NAN, f64::INFINITY, 0.0, -1.0, 0.5 - 1e-3] {
+                assert_eq!(
+                    set_time(c, t),
+                    ERROR,
+                    "{name}: time {t} before the start 0.5"
+                );
+            }
+            // None of it changed the instance.
+            assert_eq!(
+                me_snapshot(f, &inst, nx),
+                reference,
+                "{name}: after refused calls"
+            );
+            assert_eq!(completed(c, 0, &mut a, &mut b), OK);
+            assert_eq!((a, b), (0, 0));
+        }
+        // A Co-Simulation instance refuses every Model Exchange function.
+        let cs = f.instantiate();
+        cs.initialize(0.0, None, &[]);
+        let m = |what: &str| {
+            let e = cs.last_error();
+            assert!(
+                e.contains(what) && e.contains("Illegal call sequence"),
+                "{name}: {e}"
+            );
+        };
+        // SAFETY: a live instance; arrays valid for the lengths passed.
+        unsafe {
+            assert_eq!(f.f::<SetTime>("fmi3SetTime")(cs.c, 0.0), ERROR);
+            m("fmi3SetTime");
+            assert_eq!(
+                f.f::<GetArray>("fmi3GetContinuousStates")(cs.c, x.as_mut_ptr(), nx),
+                ERROR
+            );
+            m("fmi3GetContinuousStates");
+            assert_eq!(
+                f.f::<SetArray>("fmi3SetContinuousStates")(cs.c, x.as_ptr(), nx),
+                ERROR
+            );
+            assert_eq!(
+                f.f::<GetNumber>("fmi3GetNumberOfContinuousStates")(cs.c, &mut 0),
+                ERROR
+            );
+            assert_eq!(cs.call0("fmi3EnterContinuousTimeMode"), ERROR);
+            m("fmi3EnterContinuousTimeMode");
+        }
+        assert_eq!(
+            cs.step(0.0, H).0,
+            OK,
+            "{name}: the refusals left the instance usable"
+        );
+    }
 }

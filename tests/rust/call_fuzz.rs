@@ -31,7 +31,9 @@
 //!
 //! The FMI 3.0 Co-Simulation FMUs of both models get the same fuzz through their `fmi3Xxx`
 //! functions, with the same pools and oracles in FMI 3.0 terms ([`fmi3`]; also `FMU_FUZZ_CALLS`
-//! calls, half per FMU, so the long run makes about 10^6 FMI 2.0 and 10^6 FMI 3.0 calls).
+//! calls, half per FMU, so the long run makes about 10^6 FMI 2.0 and 10^6 FMI 3.0 calls), and
+//! a Model Exchange run with a Model Exchange slot (until `FMU_FUZZ_ME_CALLS` calls on Model
+//! Exchange instances, default 10,000).
 
 use std::ffi::{c_int, CStr, CString};
 use std::ptr::{null, null_mut};
@@ -312,6 +314,10 @@ struct Stats {
     mutated_refused: usize,
     /// Successful Model Exchange calls.
     me_ok: usize,
+    /// Calls on Model Exchange instances (every function).
+    me_calls: usize,
+    /// Calls of the Model Exchange functions (on either kind of instance).
+    me_fn_calls: usize,
 }
 
 impl Stats {
@@ -324,6 +330,8 @@ impl Stats {
         self.discarded += o.discarded;
         self.mutated_refused += o.mutated_refused;
         self.me_ok += o.me_ok;
+        self.me_calls += o.me_calls;
+        self.me_fn_calls += o.me_fn_calls;
     }
 }
 
@@ -379,6 +387,7 @@ impl<'a> Harness<'a> {
         what: &str,
     ) {
         self.calls += 1;
+        self.stats.me_calls += usize::from(self.slots[s].me);
         match status {
             OK => self.stats.ok += 1,
             ERROR => self.stats.errors += 1,
@@ -842,6 +851,7 @@ impl<'a> Harness<'a> {
         };
         self.check(s, st, before, why, what);
         self.stats.me_ok += usize::from(st == OK);
+        self.stats.me_fn_calls += 1;
         if st == OK {
             if let Some(p) = next {
                 self.slots[s].phase = p;

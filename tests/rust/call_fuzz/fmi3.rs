@@ -31,6 +31,26 @@
 //!
 //! Size: at least [`super::total_calls`] calls in all, at least half per FMU (rounds of
 //! sequences until the count is reached); seeded with `FMU_FUZZ_SEED`.
+//!
+//! The Model Exchange run (a test of its own, so the Co-Simulation run above keeps its
+//! sequences and budget): the second slot is an `fmi3InstantiateModelExchange` instance (also
+//! after free + instantiate), the ops are those above and as many Model Exchange calls
+//! (`fmi3EnterEventMode`, `fmi3UpdateDiscreteStates` with each out-pointer NULL,
+//! `fmi3EnterContinuousTimeMode`, `fmi3SetTime` forward, backward, before the start, NaN and
+//! infinite, `fmi3SetContinuousStates` of nx, nx - 1, 0 and nx + 1 values, pool values (NaN,
+//! infinities, ±1e300) and NULL, the state, derivative, nominal and event-indicator getters,
+//! `fmi3CompletedIntegratorStep` with NULL out-pointers, `fmi3GetNumberOfContinuousStates` /
+//! `EventIndicators`, refused Model Exchange instantiations), 7 in 8 on the Model Exchange
+//! slot and the rest on the Co-Simulation one. Its oracle adds, from the Model Exchange state
+//! table of FMI 3.0 (section 3.3): every Model Exchange function on a Co-Simulation instance,
+//! every step of a Model Exchange one and every call out of its modes is an Error, and so are
+//! arrays of the wrong length, NULL arrays, non-finite states and times before the start;
+//! legal mode changes, times and counts succeed; states read back as set (0 for unused
+//! modes); derivatives at a time and states revisited after another time and other states
+//! are bitwise the first ones; a Model Exchange state does not restore into a Co-Simulation
+//! instance nor a Step Mode one into a Model Exchange instance, and a restored state gives
+//! the Float64 values of then. Size: until each FMU has had half of `FMU_FUZZ_ME_CALLS`
+//! (default 10,000) calls on Model Exchange instances.
 
 use std::ffi::{c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
@@ -90,6 +110,15 @@ enum Op {
         on: bool,
         cat: u8,
     },
+    /// One Model Exchange call (`call` selects it, `val` its values, `n` its array length or
+    /// NULL pointer), in the Model Exchange run only.
+    Me {
+        call: u8,
+        val: u16,
+        n: u8,
+    },
+    /// [`Op::Lifecycle`] and `fmi3EnterContinuousTimeMode` (Model Exchange run only).
+    MeLifecycle,
 }
 
 /// One Get or Set: type, value-reference selectors, value selectors, NULL arrays, `nValues`
@@ -160,6 +189,18 @@ fn op() -> impl Strategy<Value = (bool, Op)> {
     (any::<bool>(), op)
 }
 
+/// The ops of the Model Exchange run: those of [`op`] and as many Model Exchange calls, 7 in 8
+/// of them on the second slot (the Model Exchange instance), and lifecycles into
+/// Continuous-Time Mode.
+fn me_op() -> impl Strategy<Value = (bool, Op)> {
+    prop_oneof![
+        8 => op(),
+        8 => (prop::bool::weighted(0.875), any::<u8>(), any::<u16>(), any::<u8>())
+            .prop_map(|(second, call, val, n)| (second, Op::Me { call, val, n })),
+        1 => Just((true, Op::MeLifecycle)),
+    ]
+}
+
 /// The step sizes of the FMI 2.0 fuzz, s.
 const STEPS: [f64; 17] = [
     1e-3,
@@ -197,6 +238,10 @@ enum Phase {
     Init,
     Step,
     Terminated,
+    /// Model Exchange: Event Mode.
+    Event,
+    /// Model Exchange: Continuous-Time Mode.
+    Continuous,
     /// After a refused or failed call whose effect the oracle does not model.
     Unknown,
 }
@@ -207,6 +252,7 @@ enum Phase {
 struct Taken {
     phase: Phase,
     time: f64,
+    start: f64,
     stop: Option<f64>,
     values: Option<Vec<u64>>,
 }
@@ -216,6 +262,7 @@ impl Taken {
         Taken {
             phase: Phase::Unknown,
             time: f64::NAN,
+            start: f64::NAN,
             stop: None,
             values: None,
         }
@@ -224,17 +271,27 @@ impl Taken {
 
 struct Slot<'a> {
     inst: Instance3<'a>,
+    /// A Model Exchange instance.
+    me: bool,
     phase: Phase,
     time: f64,
+    /// The start time of the experiment (Model Exchange refuses times before it).
+    start: f64,
     stop: Option<f64>,
     states: Vec<(State, Taken)>,
 }
 
-fn new_slot(fmu: &Fmu3) -> Slot<'_> {
+fn new_slot(fmu: &Fmu3, me: bool) -> Slot<'_> {
     Slot {
-        inst: fmu.instantiate(),
+        inst: if me {
+            fmu.instantiate_me()
+        } else {
+            fmu.instantiate()
+        },
+        me,
         phase: Phase::Instantiated,
         time: 0.0,
+        start: 0.0,
         stop: None,
         states: Vec::new(),
     }
@@ -252,6 +309,16 @@ pub(super) struct Stats {
     mutated_refused: usize,
     array_reads: usize,
     restores_compared: usize,
+    /// Calls on Model Exchange instances (every function).
+    me_calls: usize,
+    /// Calls of the Model Exchange functions (on either kind of instance).
+    me_fn_calls: usize,
+    /// Successful Model Exchange function calls.
+    me_ok: usize,
+    /// Successful calls in Continuous-Time Mode.
+    continuous_ok: usize,
+    /// Derivatives at a time and state revisited after another one, compared bitwise.
+    revisits: usize,
 }
 
 impl Stats {
@@ -265,6 +332,11 @@ impl Stats {
         self.mutated_refused += o.mutated_refused;
         self.array_reads += o.array_reads;
         self.restores_compared += o.restores_compared;
+        self.me_calls += o.me_calls;
+        self.me_fn_calls += o.me_fn_calls;
+        self.me_ok += o.me_ok;
+        self.continuous_ok += o.continuous_ok;
+        self.revisits += o.revisits;
     }
 }
 
@@ -277,6 +349,10 @@ struct Harness<'a> {
     /// Every Float64 variable (arrays included) and its number of values.
     floats: (Vec<u32>, usize),
     max_order: i32,
+    /// The Model Exchange run: the second slot is a Model Exchange instance.
+    me_run: bool,
+    /// The number of continuous states (`fmi3GetNumberOfContinuousStates`).
+    nx: usize,
     slots: [Slot<'a>; 2],
     blobs: Vec<(Vec<u8>, Taken)>,
     calls: usize,
@@ -295,7 +371,7 @@ fn count(v: &Variable) -> usize {
 }
 
 impl<'a> Harness<'a> {
-    fn new(fmu: &'a Fmu3, undeclared: &'a [u32], max_order: i32) -> Self {
+    fn new(fmu: &'a Fmu3, undeclared: &'a [u32], max_order: i32, me_run: bool, nx: usize) -> Self {
         let vars = &fmu.description.variables[..];
         let reals: Vec<&Variable> = vars.iter().filter(|v| v.ty == VarType::Real).collect();
         let floats = (
@@ -308,7 +384,9 @@ impl<'a> Harness<'a> {
             undeclared,
             floats,
             max_order,
-            slots: [new_slot(fmu), new_slot(fmu)],
+            me_run,
+            nx,
+            slots: [new_slot(fmu, false), new_slot(fmu, me_run)],
             blobs: Vec::new(),
             calls: 0,
             stats: Stats::default(),
@@ -330,6 +408,9 @@ impl<'a> Harness<'a> {
 
     fn check(&mut self, s: usize, st: c_int, before: usize, must: Option<&str>, what: &str) {
         self.calls += 1;
+        self.stats.me_calls += usize::from(self.slots[s].me);
+        self.stats.continuous_ok +=
+            usize::from(done(st) && self.slots[s].phase == Phase::Continuous);
         match st {
             OK => self.stats.ok += 1,
             ERROR => self.stats.errors += 1,
@@ -372,6 +453,7 @@ impl<'a> Harness<'a> {
         Taken {
             phase: slot.phase,
             time: slot.time,
+            start: slot.start,
             stop: slot.stop,
             values,
         }
@@ -417,6 +499,7 @@ impl<'a> Harness<'a> {
                         let slot = &mut self.slots[s];
                         slot.phase = Phase::Init;
                         slot.time = start;
+                        slot.start = start;
                         slot.stop = stop;
                     }
                 }
@@ -425,12 +508,15 @@ impl<'a> Harness<'a> {
                     let must = (known && phase != Phase::Init).then_some("out of order");
                     self.check(s, st, before, must, "fmi3ExitInitializationMode");
                     self.stats.inits_ok += usize::from(done(st));
+                    let me = self.slots[s].me;
                     self.slots[s].phase = match st {
+                        _ if done(st) && me => Phase::Event,
                         _ if done(st) => Phase::Step,
                         _ if phase == Phase::Init => Phase::Unknown,
                         _ => phase,
                     };
                 }
+                Op::EnterEventMode if self.slots[s].me => self.model_exchange(s, 5, 0, 0, before),
                 Op::EnterStepMode | Op::EnterEventMode => {
                     let name = if matches!(op, Op::EnterStepMode) {
                         "fmi3EnterStepMode"
@@ -454,6 +540,7 @@ impl<'a> Harness<'a> {
                         let slot = &mut self.slots[s];
                         slot.phase = Phase::Instantiated;
                         slot.time = 0.0;
+                        slot.start = 0.0;
                         slot.stop = None;
                     }
                 }
@@ -462,7 +549,7 @@ impl<'a> Harness<'a> {
                     for (st, _) in std::mem::take(&mut slot.states) {
                         assert_eq!(slot.inst.free_state(st), OK);
                     }
-                    self.slots[s] = new_slot(fmu);
+                    self.slots[s] = new_slot(fmu, self.me_run && s == 1);
                     self.calls += 2;
                 }
                 Op::Set(a) => self.set(s, a, before),
@@ -603,6 +690,12 @@ impl<'a> Harness<'a> {
                     );
                     self.check(s, st, before, None, "fmi3SetDebugLogging");
                 }
+                Op::Me { call, val, n } => self.model_exchange(s, *call, *val, *n, before),
+                Op::MeLifecycle => {
+                    self.apply(s, &Op::Lifecycle);
+                    let before = self.slots[s].inst.log_len();
+                    self.model_exchange(s, 7, 0, 0, before);
+                }
             }
         }
     }
@@ -684,7 +777,9 @@ impl<'a> Harness<'a> {
                 if which == 4 { null_mut() } else { &mut last },
             )
         };
-        let must = if which != 0 {
+        let must = if slot.me {
+            Some("a Model Exchange instance does not step")
+        } else if which != 0 {
             Some("NULL out-pointer")
         } else if !(hv > 0.0 && hv.is_finite()) {
             Some("h must be finite and > 0")
@@ -729,14 +824,25 @@ impl<'a> Harness<'a> {
         else {
             return;
         };
+        // A state of a mode of the other interface (Step Mode; Event or Continuous-Time Mode)
+        // does not fit this instance.
+        let me = self.slots[s].me;
+        let must = match taken.phase {
+            Phase::Step if me => Some("a Co-Simulation state into a Model Exchange instance"),
+            Phase::Event | Phase::Continuous if !me => {
+                Some("a Model Exchange state into a Co-Simulation instance")
+            }
+            _ => None,
+        };
         let st = self.slots[s].inst.set_state(state);
-        self.check(s, st, before, None, "fmi3SetFMUState");
+        self.check(s, st, before, must, "fmi3SetFMUState");
         if !done(st) {
             return;
         }
         let slot = &mut self.slots[s];
         slot.phase = taken.phase;
         slot.time = taken.time;
+        slot.start = taken.start;
         slot.stop = taken.stop;
         if let Some(then) = taken.values {
             let now = self.fingerprint(s);
@@ -746,6 +852,440 @@ impl<'a> Harness<'a> {
                 "the Float64 values after fmi3SetFMUState differ from the state's"
             );
             self.stats.restores_compared += 1;
+        }
+    }
+
+    /// One Model Exchange call on slot `s`, checked against the Model Exchange state table of
+    /// the FMI 3.0 standard (section 3.3) and its argument rules: the function on a
+    /// Co-Simulation instance, out of its modes, with an array of the wrong length, a NULL
+    /// array or out-pointer, a non-finite state or time, a time before the start time is an
+    /// Error; the arrays an OK getter fills are finite (nominals > 0), the states set are the
+    /// states read back (or 0 for unused modes), the event update and the integrator step leave their flags
+    /// as this FMU has them (no event indicators, no step events, nominals unchanged).
+    fn model_exchange(&mut self, s: usize, call: u8, val: u16, n: u8, before: usize) {
+        use Phase::*;
+        let fmu = self.fmu;
+        let nx = self.nx;
+        let slot = &self.slots[s];
+        let (c, phase, me, time, start) = (slot.inst.c, slot.phase, slot.me, slot.time, slot.start);
+        let known = phase != Unknown;
+        let in_phase = |allowed: &[Phase]| !known || allowed.contains(&phase);
+        let v = REALS[val as usize % REALS.len()];
+        let len = [nx, nx, nx, nx, nx, nx - 1, 0, nx + 1][n as usize % 8];
+        let null_array = n % 17 == 16;
+        let mut buf = vec![0.0; nx + 1];
+        let mut why: Option<&str> = None;
+        let mut note = |cond: bool, reason: &'static str| {
+            if cond && why.is_none() {
+                why = Some(reason);
+            }
+        };
+        note(!me, "a Model Exchange function on a Co-Simulation instance");
+        let mut next = None;
+        // Whether the call must succeed (a legal call on a Model Exchange instance in a mode the
+        // oracle knows).
+        let mut legal = false;
+        // SAFETY: a live instance; every array is valid for the length passed (buf holds
+        // nx + 1 values), out-pointers are valid or NULL where the layer's checks are probed.
+        let (st, what) = unsafe {
+            match call % 14 {
+                0 => {
+                    // Forward, backward (also before the start), non-finite.
+                    let t = [
+                        time,
+                        time + 1e-3,
+                        time + 0.37,
+                        time - 0.37,
+                        time - 1e-3,
+                        start,
+                        f64::NAN,
+                        -1.0,
+                        f64::INFINITY,
+                        v,
+                    ][val as usize % 10];
+                    note(
+                        !in_phase(&[Event, Continuous]),
+                        "fmi3SetTime out of Event and Continuous-Time Mode",
+                    );
+                    note(!t.is_finite(), "non-finite time");
+                    let early = known && t < start - 1e-9 * (1.0 + start.abs());
+                    note(early, "a time before the start time");
+                    legal = me && known && why.is_none() && t >= start + 1e-9 * (1.0 + start.abs());
+                    let st = fmu.f::<SetTime>("fmi3SetTime")(c, t);
+                    if done(st) {
+                        self.slots[s].time = t;
+                    }
+                    (st, "fmi3SetTime")
+                }
+                1 => {
+                    let base = (val / 2) % 3;
+                    if base == 1 {
+                        for (k, x) in buf.iter_mut().enumerate() {
+                            *x = 1e-4 * k as f64 * if k % 2 == 0 { 1.0 } else { -1.0 };
+                        }
+                    } else if base == 2 {
+                        let st =
+                            fmu.f::<GetArray>("fmi3GetContinuousStates")(c, buf.as_mut_ptr(), nx);
+                        self.check(s, st, before, None, "fmi3GetContinuousStates");
+                    }
+                    let before = self.slots[s].inst.log_len();
+                    let poke = val.is_multiple_of(2);
+                    if poke {
+                        buf[val as usize / 6 % nx] = v;
+                    }
+                    note(
+                        !in_phase(&[Continuous]),
+                        "fmi3SetContinuousStates out of Continuous-Time Mode",
+                    );
+                    note(null_array, "NULL states");
+                    note(len != nx, "wrong number of states");
+                    note(buf[..nx].iter().any(|x| !x.is_finite()), "non-finite state");
+                    let p = if null_array { null() } else { buf.as_ptr() };
+                    let st = fmu.f::<SetArray>("fmi3SetContinuousStates")(c, p, len);
+                    self.check(s, st, before, why, "fmi3SetContinuousStates");
+                    if done(st) {
+                        let mut back = vec![f64::NAN; nx];
+                        let st2 =
+                            fmu.f::<GetArray>("fmi3GetContinuousStates")(c, back.as_mut_ptr(), nx);
+                        self.check(s, st2, before, None, "fmi3GetContinuousStates after set");
+                        // Each state reads back as set (equal: -0.0 may read as 0.0), or as 0
+                        // for the beam's modes beyond `model.modes`, which the model does not
+                        // use.
+                        if done(st2) {
+                            assert!(
+                                back.iter().zip(&buf).all(|(b, x)| b == x || *b == 0.0),
+                                "the states read back {back:?} are not those set {:?}",
+                                &buf[..nx]
+                            );
+                        }
+                    }
+                    self.after_me(s, st, why, None);
+                    return;
+                }
+                k @ 2..=4 => {
+                    let (name, allowed): (&str, &[Phase]) = match k {
+                        2 => (
+                            "fmi3GetContinuousStateDerivatives",
+                            &[Event, Continuous, Terminated],
+                        ),
+                        3 => (
+                            "fmi3GetContinuousStates",
+                            &[Init, Event, Continuous, Terminated],
+                        ),
+                        _ => (
+                            "fmi3GetNominalsOfContinuousStates",
+                            &[Instantiated, Event, Continuous, Terminated],
+                        ),
+                    };
+                    note(!in_phase(allowed), "a getter out of its modes");
+                    note(null_array && len > 0, "NULL values");
+                    note(len != nx, "wrong number of states");
+                    let p = if null_array {
+                        null_mut()
+                    } else {
+                        buf.as_mut_ptr()
+                    };
+                    let st = fmu.f::<GetArray>(name)(c, p, len);
+                    if done(st) {
+                        assert!(buf[..len].iter().all(|x| x.is_finite()), "{name}: {buf:?}");
+                        if k == 4 {
+                            assert!(buf[..len].iter().all(|x| *x > 0.0), "{name}: {buf:?}");
+                        }
+                    }
+                    (st, name)
+                }
+                5 => {
+                    note(
+                        !in_phase(&[Event, Continuous]),
+                        "fmi3EnterEventMode out of its modes",
+                    );
+                    legal = me && known && why.is_none();
+                    next = Some(Event);
+                    (fmu.f::<C0>("fmi3EnterEventMode")(c), "fmi3EnterEventMode")
+                }
+                6 => {
+                    note(
+                        !in_phase(&[Event]),
+                        "fmi3UpdateDiscreteStates out of Event Mode",
+                    );
+                    let mut flags = [0xAAu8; 5];
+                    let mut next_time = f64::NAN;
+                    let hole = if n % 4 == 3 { n as usize / 4 % 6 } else { 6 };
+                    note(hole < 6, "a NULL out-pointer");
+                    legal = me && known && why.is_none();
+                    let [a, b, cc, d, e] = &mut flags;
+                    let ptr = |k: usize, r: &mut u8| -> *mut u8 {
+                        if hole == k {
+                            null_mut()
+                        } else {
+                            r
+                        }
+                    };
+                    let st = fmu.f::<UpdateDiscrete>("fmi3UpdateDiscreteStates")(
+                        c,
+                        ptr(0, a),
+                        ptr(1, b),
+                        ptr(2, cc),
+                        ptr(3, d),
+                        ptr(4, e),
+                        if hole == 5 {
+                            null_mut()
+                        } else {
+                            &mut next_time
+                        },
+                    );
+                    if done(st) {
+                        assert!(flags.iter().all(|f| *f <= 1), "flags {flags:?}");
+                        assert_eq!(flags[0], 0, "discreteStatesNeedUpdate after one update");
+                        assert_eq!(flags[2], 0, "nominalsOfContinuousStatesChanged");
+                        if flags[4] == 1 {
+                            assert!(next_time.is_finite(), "nextEventTime {next_time}");
+                            if known {
+                                assert!(
+                                    next_time > time,
+                                    "nextEventTime {next_time} not after the time {time}"
+                                );
+                            }
+                        }
+                    }
+                    (st, "fmi3UpdateDiscreteStates")
+                }
+                7 => {
+                    note(
+                        !in_phase(&[Event]),
+                        "fmi3EnterContinuousTimeMode out of Event Mode",
+                    );
+                    legal = me && known && why.is_none();
+                    next = Some(Continuous);
+                    (
+                        fmu.f::<C0>("fmi3EnterContinuousTimeMode")(c),
+                        "fmi3EnterContinuousTimeMode",
+                    )
+                }
+                8 => {
+                    note(
+                        !in_phase(&[Continuous]),
+                        "fmi3CompletedIntegratorStep out of Continuous-Time Mode",
+                    );
+                    let hole = if n % 8 == 7 {
+                        1 + n as usize / 8 % 2
+                    } else {
+                        0
+                    };
+                    note(hole != 0, "a NULL out-pointer");
+                    legal = me && known && why.is_none();
+                    let (mut enter, mut stop) = (0xAAu8, 0xAAu8);
+                    let st = fmu.f::<Completed>("fmi3CompletedIntegratorStep")(
+                        c,
+                        u8::from(val.is_multiple_of(2)),
+                        if hole == 1 { null_mut() } else { &mut enter },
+                        if hole == 2 { null_mut() } else { &mut stop },
+                    );
+                    if done(st) {
+                        assert_eq!((enter, stop), (0, 0), "no step event, no termination");
+                    }
+                    (st, "fmi3CompletedIntegratorStep")
+                }
+                9 => {
+                    let ni = n as usize % 2;
+                    note(
+                        !in_phase(&[Init, Event, Continuous, Terminated]),
+                        "fmi3GetEventIndicators out of its modes",
+                    );
+                    note(ni != 0, "the model has no event indicators");
+                    (
+                        fmu.f::<GetArray>("fmi3GetEventIndicators")(c, buf.as_mut_ptr(), ni),
+                        "fmi3GetEventIndicators",
+                    )
+                }
+                k @ 10..=11 => {
+                    let (name, count) = if k == 10 {
+                        ("fmi3GetNumberOfContinuousStates", nx)
+                    } else {
+                        ("fmi3GetNumberOfEventIndicators", 0)
+                    };
+                    let mut got = usize::MAX;
+                    note(n % 13 == 12, "a NULL count");
+                    legal = me
+                        && why.is_none()
+                        && matches!(phase, Instantiated | Event | Continuous | Terminated);
+                    let p: *mut usize = if n % 13 == 12 { null_mut() } else { &mut got };
+                    let st = fmu.f::<GetNumber>(name)(c, p);
+                    if done(st) {
+                        assert_eq!(got, count, "{name}");
+                    }
+                    (st, name)
+                }
+                12 => {
+                    self.revisit(s, val, before);
+                    return;
+                }
+                _ => {
+                    self.instantiate_me(n);
+                    return;
+                }
+            }
+        };
+        self.check(s, st, before, why, what);
+        if legal {
+            assert!(
+                done(st),
+                "{what}: a legal call failed in {phase:?}: {:?}",
+                self.slots[s].inst.last_error()
+            );
+        }
+        self.after_me(s, st, why, next);
+    }
+
+    /// Counts a Model Exchange call and moves the oracle's mode: to `next` on success; to
+    /// [`Phase::Unknown`] when a call the oracle does not refuse fails.
+    fn after_me(&mut self, s: usize, st: c_int, why: Option<&str>, next: Option<Phase>) {
+        self.stats.me_fn_calls += 1;
+        self.stats.me_ok += usize::from(done(st));
+        let slot = &mut self.slots[s];
+        if done(st) {
+            if let Some(p) = next {
+                slot.phase = p;
+            }
+        } else if why.is_none() && slot.me {
+            slot.phase = Phase::Unknown;
+        }
+    }
+
+    /// States and times forward and backward (Continuous-Time Mode of a Model Exchange
+    /// instance): the derivatives at the current time and states, then at a later time and
+    /// other states, then at the first ones again, which must give the first derivatives
+    /// bitwise (the right-hand side is a function of the time, the states, the inputs and
+    /// the parameters only).
+    fn revisit(&mut self, s: usize, val: u16, before: usize) {
+        let fmu = self.fmu;
+        let nx = self.nx;
+        let slot = &self.slots[s];
+        if !(slot.me && slot.phase == Phase::Continuous) {
+            return;
+        }
+        let (c, t0) = (slot.inst.c, slot.time);
+        let mut x0 = vec![0.0; nx];
+        let mut d0 = vec![0.0; nx];
+        let mut d1 = vec![0.0; nx];
+        let dt = [1e-3, 0.37, 5.0][val as usize % 3];
+        let dx = [1e-3, -0.5, 10.0][val as usize / 3 % 3];
+        let mut x1 = vec![0.0; nx];
+        // SAFETY: a live instance; arrays of nx values.
+        unsafe {
+            let get_x = fmu.f::<GetArray>("fmi3GetContinuousStates");
+            let get_d = fmu.f::<GetArray>("fmi3GetContinuousStateDerivatives");
+            let set_x = fmu.f::<SetArray>("fmi3SetContinuousStates");
+            let set_t = fmu.f::<SetTime>("fmi3SetTime");
+            let ok = |h: &mut Self, st: c_int, what: &str| -> bool {
+                h.check(s, st, before, None, what);
+                h.stats.me_fn_calls += 1;
+                h.stats.me_ok += usize::from(done(st));
+                if !done(st) {
+                    h.slots[s].phase = Phase::Unknown;
+                }
+                done(st)
+            };
+            if !(ok(
+                self,
+                get_x(c, x0.as_mut_ptr(), nx),
+                "fmi3GetContinuousStates",
+            ) && ok(
+                self,
+                get_d(c, d0.as_mut_ptr(), nx),
+                "fmi3GetContinuousStateDerivatives",
+            )) {
+                return;
+            }
+            for (k, x) in x1.iter_mut().enumerate() {
+                *x = x0[k] + dx * (k + 1) as f64 / nx as f64;
+            }
+            if !(ok(self, set_t(c, t0 + dt), "fmi3SetTime forward")
+                && ok(
+                    self,
+                    set_x(c, x1.as_ptr(), nx),
+                    "fmi3SetContinuousStates other",
+                )
+                && ok(
+                    self,
+                    get_d(c, d1.as_mut_ptr(), nx),
+                    "fmi3GetContinuousStateDerivatives",
+                ))
+            {
+                return;
+            }
+            assert!(d1.iter().all(|x| x.is_finite()), "derivatives {d1:?}");
+            self.slots[s].time = t0 + dt;
+            if !(ok(self, set_t(c, t0), "fmi3SetTime back")
+                && ok(
+                    self,
+                    set_x(c, x0.as_ptr(), nx),
+                    "fmi3SetContinuousStates back",
+                )
+                && ok(
+                    self,
+                    get_d(c, d1.as_mut_ptr(), nx),
+                    "fmi3GetContinuousStateDerivatives",
+                ))
+            {
+                return;
+            }
+            self.slots[s].time = t0;
+            let bits = |x: &[f64]| x.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&d1),
+                bits(&d0),
+                "derivatives at time {t0} and the same states, after time {} and other states",
+                t0 + dt
+            );
+            self.stats.revisits += 1;
+        }
+    }
+
+    /// `fmi3InstantiateModelExchange` with a good or a bad argument (NULL name, foreign or
+    /// NULL instantiationToken): a refused one is NULL with the reason logged, a good one is
+    /// freed at once.
+    fn instantiate_me(&mut self, k: u8) {
+        let fmu = self.fmu;
+        let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
+        let env = &*log as *const Log as *mut c_void;
+        let guid = fmu.description.guid.as_str();
+        let kind = k % 4;
+        let (name, token): (Option<&CStr>, Option<&str>) = match kind {
+            0 => (Some(c"fuzz-me"), Some(guid)),
+            1 => (None, Some(guid)),
+            2 => (
+                Some(c"fuzz-me"),
+                Some("{00000000-0000-0000-0000-000000000000}"),
+            ),
+            _ => (Some(c"fuzz-me"), None),
+        };
+        let c = fmu.instantiate_me_raw(name, token, env, Some(record));
+        self.calls += 1;
+        self.stats.me_calls += 1;
+        self.stats.me_fn_calls += 1;
+        if kind == 0 {
+            assert!(
+                !c.is_null(),
+                "fmi3InstantiateModelExchange: {:?}",
+                log.lock()
+            );
+            self.stats.me_ok += 1;
+            // SAFETY: a live instance, freed once.
+            unsafe { fmu.f::<Free>("fmi3FreeInstance")(c) };
+            self.calls += 1;
+            self.stats.me_calls += 1;
+        } else {
+            assert!(
+                c.is_null(),
+                "bad Model Exchange instantiation {kind} accepted"
+            );
+            let l = log.lock().unwrap();
+            assert!(
+                l.iter()
+                    .any(|(st, cat, _)| *st == ERROR && cat == "logStatusError"),
+                "refused Model Exchange instantiation {kind} without a logged error"
+            );
         }
     }
 
@@ -791,9 +1331,12 @@ impl<'a> Harness<'a> {
                 Some(v)
                     if v.causality == "parameter"
                         && v.variability == "fixed"
-                        && phase == Phase::Step =>
+                        && matches!(phase, Phase::Step | Phase::Event | Phase::Continuous) =>
                 {
-                    why = why.or(Some("fixed parameter in Step Mode"))
+                    why = why.or(Some("fixed parameter after initialization"))
+                }
+                Some(v) if phase == Phase::Continuous && v.variability != "continuous" => {
+                    why = why.or(Some("only continuous inputs in Continuous-Time Mode"))
                 }
                 Some(v) => {
                     for j in k..k + count(v) {
@@ -912,7 +1455,14 @@ impl<'a> Harness<'a> {
                             let v0 = var.expect("an OK get has declared references");
                             self.stats.array_reads += usize::from(v0.array_len.is_some());
                             if v0.causality == "independent"
-                                && matches!(phase, Phase::Init | Phase::Step | Phase::Terminated)
+                                && matches!(
+                                    phase,
+                                    Phase::Init
+                                        | Phase::Step
+                                        | Phase::Terminated
+                                        | Phase::Event
+                                        | Phase::Continuous
+                                )
                             {
                                 assert!(
                                     (v[k] - time).abs() <= 1e-9 * time.abs().max(1.0),
@@ -1039,15 +1589,29 @@ fn undeclared(fmi2: &[Variable], fmi3: &[Variable]) -> Vec<u32> {
 
 /// Runs random sequences on `fmu` until at least `calls` calls are made (rounds of
 /// `remaining / OPS_PER_CASE` sequences, each round seeded from `seed` and its index); the
-/// calls made, the sequences run and what they exercised.
+/// calls made, the sequences run and what they exercised. `me_run`: the Model Exchange run
+/// (the second slot a Model Exchange instance, [`me_op`]'s sequences, their own seeds);
+/// otherwise the Co-Simulation run on two Co-Simulation instances.
 pub(super) fn fuzz(
     fmu: &Fmu3,
     fmi2: &[Variable],
     max_order: i32,
     calls: usize,
     seed: u64,
+    me_run: bool,
 ) -> (usize, usize, Stats) {
     let und = undeclared(fmi2, &fmu.description.variables);
+    let nx = if me_run {
+        let inst = fmu.instantiate_me();
+        let mut nx = 0usize;
+        // SAFETY: a live instance, a valid out-pointer.
+        let st = unsafe { fmu.f::<GetNumber>("fmi3GetNumberOfContinuousStates")(inst.c, &mut nx) };
+        assert_eq!(st, OK, "fmi3GetNumberOfContinuousStates");
+        assert!(nx > 0);
+        nx
+    } else {
+        0
+    };
     let done = std::cell::Cell::new(0usize);
     let stats = std::cell::Cell::new(Stats::default());
     let mut sequences = 0;
@@ -1063,6 +1627,7 @@ pub(super) fn fuzz(
         seed_bytes[8] = 3;
         seed_bytes[9] = fmu.description.model_identifier.len() as u8;
         seed_bytes[10] = round;
+        seed_bytes[11] = u8::from(me_run);
         let mut runner = TestRunner::new_with_rng(
             Config {
                 cases: cases as u32,
@@ -1071,15 +1636,20 @@ pub(super) fn fuzz(
             },
             TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes),
         );
-        let result = runner.run(&prop::collection::vec(op(), 1..=OPS_PER_CASE), |ops| {
-            let mut h = Harness::new(fmu, &und, max_order);
+        let body = |ops: Vec<(bool, Op)>| {
+            let mut h = Harness::new(fmu, &und, max_order, me_run, nx);
             h.run(&ops);
             done.set(done.get() + h.calls);
             let mut total = stats.get();
             total.add(&h.stats);
             stats.set(total);
             Ok(())
-        });
+        };
+        let result = if me_run {
+            runner.run(&prop::collection::vec(me_op(), 1..=OPS_PER_CASE), body)
+        } else {
+            runner.run(&prop::collection::vec(op(), 1..=OPS_PER_CASE), body)
+        };
         if let Err(e) = result {
             panic!("{} (round {round}): {e}", fmu.description.model_identifier);
         }
@@ -1102,7 +1672,7 @@ fn fmi3_random_call_sequences_never_crash_and_refusals_are_errors() {
     ];
     let mut all = 0;
     for (fmu, fmi2, max_order) in runs {
-        let (n, cases, st) = fuzz(fmu, fmi2, max_order, calls / 2, seed);
+        let (n, cases, st) = fuzz(fmu, fmi2, max_order, calls / 2, seed, false);
         println!(
             "FMI 3.0 {}: {n} FMI calls in {cases} random sequences (seed {seed}): no crash, \
              every refusal an error, {:.1} s so far",
@@ -1122,6 +1692,81 @@ fn fmi3_random_call_sequences_never_crash_and_refusals_are_errors() {
     }
     println!(
         "FMI 3.0 total: {all} calls in {:.1} s",
+        start.elapsed().as_secs_f64()
+    );
+}
+
+/// The Model Exchange calls of the Model Exchange run: `FMU_FUZZ_ME_CALLS` (default 10,000, the
+/// `make test` run), half per FMU.
+fn me_calls() -> usize {
+    std::env::var("FMU_FUZZ_ME_CALLS")
+        .ok()
+        .map(|s| {
+            s.parse()
+                .unwrap_or_else(|e| panic!("FMU_FUZZ_ME_CALLS={s:?}: {e}"))
+        })
+        .unwrap_or(10_000)
+}
+
+/// The Model Exchange run on both FMI 3.0 FMUs: a Co-Simulation and a Model Exchange slot,
+/// the Co-Simulation ops and as many Model Exchange calls, until each FMU has had half of
+/// [`me_calls`] calls on Model Exchange instances.
+#[test]
+fn fmi3_model_exchange_random_call_sequences_never_crash_and_refusals_are_errors() {
+    let target = me_calls();
+    let seed = super::seed();
+    let start = std::time::Instant::now();
+    let runs = [
+        (Fmu3::beam(), &fmu_e2e::unpacked().description.variables, 2),
+        (
+            Fmu3::servo(),
+            &fmu_e2e::unpacked_servo().description.variables,
+            0,
+        ),
+    ];
+    let (mut all, mut all_me) = (0, 0);
+    for (fmu, fmi2, max_order) in runs {
+        // Rounds until the Model Exchange share reaches the target (the other calls are made
+        // on the Co-Simulation slot and before initialization).
+        let (mut n, mut cases, mut st) = (0, 0, Stats::default());
+        let mut round_seed = seed;
+        while st.me_calls < target / 2 {
+            let want = (target / 2 - st.me_calls) * 3 / 2;
+            let (n1, c1, s1) = fuzz(fmu, fmi2, max_order, want.max(1_000), round_seed, true);
+            n += n1;
+            cases += c1;
+            st.add(&s1);
+            round_seed = round_seed.wrapping_add(0x9E37_79B9);
+        }
+        println!(
+            "FMI 3.0 Model Exchange {}: {n} FMI calls in {cases} random sequences (seed {seed}), \
+             {} on Model Exchange instances, {} Model Exchange function calls: no crash, every \
+             refusal an error, {:.1} s so far",
+            fmu.description.model_identifier,
+            st.me_calls,
+            st.me_fn_calls,
+            start.elapsed().as_secs_f64()
+        );
+        println!("{st:?}");
+        assert!(st.inits_ok > 0 && st.steps_ok > 0, "{st:?}");
+        assert!(
+            st.me_ok * 10 >= st.me_fn_calls,
+            "successful Model Exchange calls: {st:?}"
+        );
+        assert!(
+            st.continuous_ok * 50 >= st.me_calls,
+            "Continuous-Time Mode: {st:?}"
+        );
+        assert!(st.revisits > 0, "no revisited derivatives: {st:?}");
+        assert!(
+            st.restores_compared > 0,
+            "no restored state compared: {st:?}"
+        );
+        all += n;
+        all_me += st.me_calls;
+    }
+    println!(
+        "FMI 3.0 Model Exchange total: {all} calls, {all_me} Model Exchange calls, in {:.1} s",
         start.elapsed().as_secs_f64()
     );
 }

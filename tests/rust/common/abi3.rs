@@ -41,6 +41,30 @@ pub type Instantiate = unsafe extern "C" fn(
     Option<LogMessage>,
     Option<IntermediateUpdate>,
 ) -> Inst;
+/// `fmi3InstantiateModelExchange`.
+pub type InstantiateMe = unsafe extern "C" fn(
+    CStrPtr,
+    CStrPtr,
+    CStrPtr,
+    u8,
+    u8,
+    *mut c_void,
+    Option<LogMessage>,
+) -> Inst;
+/// `fmi3SetTime`.
+pub type SetTime = unsafe extern "C" fn(Inst, f64) -> c_int;
+/// `fmi3GetContinuousStates`, `fmi3GetContinuousStateDerivatives`,
+/// `fmi3GetNominalsOfContinuousStates`, `fmi3GetEventIndicators`.
+pub type GetArray = unsafe extern "C" fn(Inst, *mut f64, usize) -> c_int;
+/// `fmi3SetContinuousStates`.
+pub type SetArray = unsafe extern "C" fn(Inst, *const f64, usize) -> c_int;
+/// `fmi3UpdateDiscreteStates`.
+pub type UpdateDiscrete =
+    unsafe extern "C" fn(Inst, *mut u8, *mut u8, *mut u8, *mut u8, *mut u8, *mut f64) -> c_int;
+/// `fmi3CompletedIntegratorStep`.
+pub type Completed = unsafe extern "C" fn(Inst, u8, *mut u8, *mut u8) -> c_int;
+/// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators`.
+pub type GetNumber = unsafe extern "C" fn(Inst, *mut usize) -> c_int;
 /// A function taking only the instance (`fmi3ExitInitializationMode`, `fmi3Terminate`, ...).
 pub type C0 = unsafe extern "C" fn(Inst) -> c_int;
 /// `fmi3FreeInstance`.
@@ -198,6 +222,47 @@ impl Fmu3 {
         assert!(
             !c.is_null(),
             "fmi3InstantiateCoSimulation failed: {:?}",
+            log.lock()
+        );
+        Instance3 { fmu: self, c, log }
+    }
+
+    /// Raw `fmi3InstantiateModelExchange` (NULL strings where `None`; no resource path, not
+    /// visible, logging off).
+    pub fn instantiate_me_raw(
+        &self,
+        name: Option<&CStr>,
+        token: Option<&str>,
+        env: *mut c_void,
+        logger: Option<LogMessage>,
+    ) -> Inst {
+        let token = token.map(|g| CString::new(g).unwrap());
+        // SAFETY: valid NUL-terminated strings or NULL.
+        unsafe {
+            self.f::<InstantiateMe>("fmi3InstantiateModelExchange")(
+                name.map_or(null(), |n| n.as_ptr()),
+                token.as_ref().map_or(null(), |g| g.as_ptr()),
+                null(),
+                0,
+                0,
+                env,
+                logger,
+            )
+        }
+    }
+
+    /// A fresh Model Exchange instance with a recording logger.
+    pub fn instantiate_me(&self) -> Instance3<'_> {
+        let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
+        let c = self.instantiate_me_raw(
+            Some(c"e2e-me"),
+            Some(&self.description.guid),
+            &*log as *const Log as *mut c_void,
+            Some(record),
+        );
+        assert!(
+            !c.is_null(),
+            "fmi3InstantiateModelExchange failed: {:?}",
             log.lock()
         );
         Instance3 { fmu: self, c, log }
