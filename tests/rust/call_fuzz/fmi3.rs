@@ -42,7 +42,7 @@
 //! `fmi3CompletedIntegratorStep` with NULL out-pointers, `fmi3GetNumberOfContinuousStates` /
 //! `EventIndicators`, refused Model Exchange instantiations), 7 in 8 on the Model Exchange
 //! slot and the rest on the Co-Simulation one. Its oracle adds, from the Model Exchange state
-//! table of FMI 3.0 (section 3.3): every Model Exchange function on a Co-Simulation instance,
+//! table of FMI 3.0 (its chapter 3): every Model Exchange function on a Co-Simulation instance,
 //! every step of a Model Exchange one and every call out of its modes is an Error, and so are
 //! arrays of the wrong length, NULL arrays, non-finite states and times before the start;
 //! legal mode changes, times and counts succeed; states read back as set (0 for unused
@@ -856,12 +856,13 @@ impl<'a> Harness<'a> {
     }
 
     /// One Model Exchange call on slot `s`, checked against the Model Exchange state table of
-    /// the FMI 3.0 standard (section 3.3) and its argument rules: the function on a
-    /// Co-Simulation instance, out of its modes, with an array of the wrong length, a NULL
+    /// the FMI 3.0 standard (chapter 3, Model Exchange) and its argument rules: the function
+    /// on a Co-Simulation instance, out of its modes, with an array of the wrong length, a NULL
     /// array or out-pointer, a non-finite state or time, a time before the start time is an
-    /// Error; the arrays an OK getter fills are finite (nominals > 0), the states set are the
-    /// states read back (or 0 for unused modes), the event update and the integrator step leave their flags
-    /// as this FMU has them (no event indicators, no step events, nominals unchanged).
+    /// Error; a legal mode change, time or count succeeds; the arrays an OK getter fills are
+    /// finite (nominals > 0), the states set are the states read back (or 0 for unused
+    /// modes), the event update and the integrator step leave their flags as this FMU has
+    /// them (no event indicators, no step events, nominals unchanged).
     fn model_exchange(&mut self, s: usize, call: u8, val: u16, n: u8, before: usize) {
         use Phase::*;
         let fmu = self.fmu;
