@@ -166,7 +166,8 @@ fn fmi3_importer_reads_both_descriptions() {
         );
         let cs = md.co_simulation.as_ref().expect("CoSimulation element");
         assert_eq!(cs.model_identifier, model);
-        assert!(md.model_exchange.is_none());
+        let me = md.model_exchange.as_ref().expect("ModelExchange element");
+        assert_eq!(me.model_identifier, model);
         let de = md.default_experiment.as_ref().expect("DefaultExperiment");
         assert_eq!(de.start_time, Some(0.0));
         assert_eq!(vr3(&import, "time"), 1_000_000);
