@@ -893,6 +893,38 @@ impl Search<'_, '_> {
         }
     }
 
+    /// At grid point `xi` for duration `T`: a blend's amplitude derivatives (into `g`, as
+    /// [`Self::amplitude_at`]) and the base's cart motion `f .. f^(5)`; for a blend the latter
+    /// from the same derivatives (`y0 = target - g`, one jet of `y0` per point).
+    fn base_at<'g>(&self, xi: f64, big_t: f64, g: &'g mut [f64]) -> (Option<&'g [f64]>, [f64; 6]) {
+        let mut off = [0.0; 6];
+        let Base::Blend { target, .. } = self.req.base else {
+            let t = self.time(xi, big_t);
+            self.req.base.eval(t, self.req.coefficients, &mut off);
+            return (None, off);
+        };
+        let g = self.amplitude_at(xi, big_t, g);
+        if let Some(g) = g {
+            for (k, o) in off.iter_mut().enumerate() {
+                *o = self
+                    .req
+                    .coefficients
+                    .iter()
+                    .enumerate()
+                    .map(|(l, c)| {
+                        let m = 2 * l + k;
+                        match m {
+                            0 => c * (target - g[0]),
+                            _ if m < g.len() => -c * g[m],
+                            _ => 0.0,
+                        }
+                    })
+                    .sum();
+            }
+        }
+        (g, off)
+    }
+
     /// The program for duration `T`: minimize `s` over the weights and `s`, every limited
     /// rate at every grid point (or the coarse ones) within `s` times its limit, the travel
     /// within its bounds, the weights normalized; and the floor under `s` of the rates the
@@ -904,8 +936,7 @@ impl Search<'_, '_> {
         // With a running base motion the presolve below (a move from rest keeps its program);
         // with a blend also the rewriting of the base's rates.
         let running = !matches!(self.req.base, Base::Rest(_));
-        let blend = matches!(self.req.base, Base::Blend { .. });
-        let plain = self.basis.plain_weights();
+        let plain = matches!(self.req.base, Base::Blend { .. }).then(|| self.basis.plain_weights());
         let norm = self.basis.normalization();
         let mut lp = Lp {
             n,
@@ -941,7 +972,6 @@ impl Search<'_, '_> {
         lp.row_lo.reserve(points * per_point);
         lp.row_hi.reserve(points * per_point);
         let mut cont = vec![0.0; 6 * nv];
-        let mut off = [0.0; 6];
         let mut g = [0.0; MAX_ORDER + 1];
         let mut floor = 0.0f64;
         for i in 0..self.coarse.unwrap_or(self.grid.len()) {
@@ -949,27 +979,25 @@ impl Search<'_, '_> {
             if self.symmetric && xi > 0.5 {
                 continue;
             }
+            let (amplitude, mut off) = self.base_at(xi, big_t, &mut g);
             self.grid.contributions(
                 i,
                 big_t,
                 self.req.amplitude,
-                self.amplitude_at(xi, big_t, &mut g),
+                amplitude,
                 self.req.coefficients,
                 &self.vars,
                 if travel { 0..4 } else { 1..4 },
                 &mut cont,
             );
-            self.req
-                .base
-                .eval(self.time(xi, big_t), self.req.coefficients, &mut off);
-            if blend {
+            if let Some(plain) = &plain {
                 // On the program's feasible set `sum_j a_j Phi_j(1) = 1`, so a part `theta` of
                 // the base's rate may be written `theta off sum_j a_j Phi_j(1)`: with `theta`
                 // the plain transition at `xi` (0 near the start, 1 near the end) every row
                 // tends to zero at both ends like a move's from rest, instead of becoming
                 // parallel to the normalization near the end (where `Phi_j g -> Phi_j(1) g`
                 // cancels the base).
-                let theta = self.basis.value(&plain, xi);
+                let theta = self.basis.value(plain, xi);
                 for k in 0..4 {
                     for (v, &j) in self.vars.iter().enumerate() {
                         cont[k * nv + v] += theta * off[k] * norm[j];
@@ -1126,20 +1154,17 @@ impl Search<'_, '_> {
         out.push((1.0, self.motion(trial, 1.0)));
         for i in 0..self.grid.len() {
             let xi = self.grid.xi[i];
+            let (amplitude, mut f) = self.base_at(xi, trial.big_t, &mut g);
             self.grid.contributions(
                 i,
                 trial.big_t,
                 self.req.amplitude,
-                self.amplitude_at(xi, trial.big_t, &mut g),
+                amplitude,
                 self.req.coefficients,
                 &self.vars,
                 0..6,
                 &mut cont,
             );
-            let mut f = [0.0; 6];
-            self.req
-                .base
-                .eval(self.time(xi, trial.big_t), self.req.coefficients, &mut f);
             for (k, fk) in f.iter_mut().enumerate() {
                 *fk += cont[k * nv..(k + 1) * nv]
                     .iter()

@@ -498,16 +498,10 @@ impl Move {
     /// The jet in `t` of the move's flat output `A Phi((t - t1) / T1)` (0 before `t1`, `A`
     /// after `t1 + T1`). No allocation.
     pub fn flat_jet(&self, basis: &TransitionBasis, t: f64, order: usize) -> Jet {
-        let tau = t - self.start;
-        if tau >= self.duration {
+        if t - self.start >= self.duration {
             return Jet::constant(self.amplitude, order);
         }
-        let tr = TransitionRef {
-            basis,
-            weights: &self.weights,
-            duration: self.duration,
-        };
-        tr.phi_jet_in_time(tau, order) * self.amplitude
+        self.transition_jet(basis, t, order) * self.amplitude
     }
 
     /// The jet in `t` of the move's transition `Phi((t - t1) / T1)` alone (0 before `t1`, 1
