@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The planning cost of a minimal move (criterion, `cargo bench -p planner --bench mintime`,
+# the reused-optimizer benches of the paper's beam) side by side with a reference commit,
+# alternated REF / this checkout for ROUNDS rounds (default 2) so that both see the same load.
+#
+#   bash tests/perf/mintime_compare.sh [REF]          # about 2 minutes per round on 2 cores
+#
+# REF's sources are built from `git archive` in WORK (default a new temporary directory; its
+# target/release is seeded from this checkout's CARGO_TARGET_DIR when it has none). Prints the
+# criterion median of each bench per round and side.
+set -euo pipefail
+ref=${1:-main}
+rounds=${ROUNDS:-2}
+root=$(git rev-parse --show-toplevel)
+cd "$root"
+export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$root/target}
+work=${WORK:-$(mktemp -d)}
+mkdir -p "$work/src"
+echo "reference: $ref = $(git rev-parse --short "$ref"), this checkout: $(git rev-parse --short HEAD)$(git diff --quiet HEAD || echo ' + changes')"
+git archive "$ref" | tar -x -C "$work/src"
+if [ ! -d "$work/target/release" ] && [ -d "$CARGO_TARGET_DIR/release" ]; then
+    mkdir -p "$work/target"
+    cp -r --reflink=auto "$CARGO_TARGET_DIR/release" "$work/target/"
+fi
+bench() { # $1 label, $2 source root, $3 target dir
+    (cd "$2" && CARGO_TARGET_DIR=$3 cargo bench -q -p planner --bench mintime -- reused_optimizer 2>&1) |
+        awk -v side="$1" '/^minimal_move/ {name = $1}
+            /time:/ {for (i = 1; i <= NF; i++) if ($i == "time:") print side ": " name " median " $(i + 3) " " $(i + 4)}'
+}
+for round in $(seq "$rounds"); do
+    echo "round $round (load $(cut -d' ' -f1 /proc/loadavg))"
+    bench "$ref" "$work/src" "$work/target"
+    bench "this" "$root" "$CARGO_TARGET_DIR"
+done
