@@ -464,7 +464,18 @@ impl MoveChain {
 
     /// [`Planner::input_derivatives_and_tip`] of the chain: `f, f', ...` into `out` and the
     /// planned tip position (m) and rotation (rad). No allocation.
+    ///
+    /// With fixed timing and no shaper, for at most
+    /// [`crate::unit_table::TABLE_DERIVATIVES`] derivatives, every running step comes from the
+    /// planner's interpolated unit step ([`Planner::unit_table`], within
+    /// [`crate::unit_table::ACCURACY`] of each quantity's maximum or the jets' own rounding
+    /// noise, not bitwise the jets), the
+    /// planner's own move from [`Planner::input_derivatives_and_tip`]; where the flat output is
+    /// constant the exact rest values ([`Self::outputs_of_constant`]).
     pub fn input_derivatives_and_tip(&self, t: f64, out: &mut [f64]) -> (usize, [f64; 2]) {
+        if let Some(r) = self.tabled_outputs(t, out) {
+            return r;
+        }
         if let Some(shaper) = &self.shaper {
             return self.shaped_derivatives(shaper, t, out);
         }
@@ -755,5 +766,57 @@ impl MoveChain {
             count: u64::from(base_started) + self.state.folded_count + started as u64,
             remaining: if active { end - t } else { 0.0 },
         }
+    }
+
+    /// [`Self::input_derivatives_and_tip`] from the unit table where it applies (see there):
+    /// `None` for a shaped input, a plain chain (the planner decides), a weighted transition,
+    /// more derivatives than the table holds, or no table.
+    fn tabled_outputs(&self, t: f64, out: &mut [f64]) -> Option<(usize, [f64; 2])> {
+        use crate::unit_table::TABLE_DERIVATIVES;
+        let eligible = self.shaper.is_none()
+            && !self.is_plain()
+            && self.planner.transition().is_none()
+            && out.len() <= TABLE_DERIVATIVES;
+        if !eligible {
+            return None;
+        }
+        if let Some(y) = self.constant_flat_output(t) {
+            return Some(self.outputs_of_constant(y, out));
+        }
+        let big_t = self.step_duration();
+        let table = self.planner.unit_table()?;
+        if table.duration() != big_t {
+            return None;
+        }
+        let (valid, mut tip) = self.planner.input_derivatives_and_tip(t, out);
+        if valid < out.len() {
+            return None;
+        }
+        // Ended steps and the folded sum add their amplitude times the rest values.
+        let mut resting = self.state.folded;
+        let n = out.len();
+        for s in &self.state.steps {
+            let tau = t - s.start;
+            if tau <= 0.0 {
+                break;
+            }
+            if tau >= big_t {
+                resting += s.amplitude;
+                continue;
+            }
+            let u = table.eval(tau);
+            for (o, v) in out.iter_mut().zip(&u[..n]) {
+                *o += s.amplitude * v;
+            }
+            tip[0] += s.amplitude * u[TABLE_DERIVATIVES];
+            tip[1] += s.amplitude * u[TABLE_DERIVATIVES + 1];
+        }
+        let rest = table.rest();
+        for (o, r) in out.iter_mut().zip(&rest[..n]) {
+            *o += resting * r;
+        }
+        tip[0] += resting * rest[TABLE_DERIVATIVES];
+        tip[1] += resting * rest[TABLE_DERIVATIVES + 1];
+        Some((valid, tip))
     }
 }

@@ -20,6 +20,7 @@
 //! - [`mintime`]: the shortest move within the limits, exactly at rest.
 //! - [`timing`]: fixed or minimal timing of a planner configuration under drive limits.
 //! - [`shaper`]: ZV / ZVD input shapers (the comparison the minimal-time moves are judged by).
+//! - [`unit_table`]: the planned outputs of a unit step, interpolated (the fast evaluation).
 #![forbid(unsafe_code)]
 
 pub mod bump;
@@ -42,6 +43,7 @@ pub mod real;
 pub mod shape;
 pub mod shaper;
 pub mod timing;
+pub mod unit_table;
 
 pub use bump::GevreyBump;
 pub use chain::{
@@ -61,3 +63,4 @@ pub use timing::{
     minimal_from_move, minimal_from_move_for, plan_with_limits, plan_with_limits_for, CartInput,
     MotionPlan, Timing,
 };
+pub use unit_table::UnitTable;

@@ -40,6 +40,8 @@ use crate::interval::{prove, Claim};
 use crate::jet::{Jet, CAPACITY, MAX_ORDER};
 use crate::profile::BeamProfile;
 use crate::shape::Transition;
+use crate::unit_table::{UnitTable, TABLE_DERIVATIVES};
+use std::sync::{Arc, OnceLock};
 
 /// Largest supported number of series terms `N`.
 pub const MAX_TERMS: usize = 40;
@@ -201,6 +203,9 @@ pub struct Planner {
     factorial: [f64; CAPACITY],
     /// A weighted transition used in place of the Gevrey bump (minimal timing).
     transition: Option<Transition>,
+    /// The interpolated outputs of a unit step of the bump, built on first use
+    /// ([`Planner::unit_table`]).
+    unit_table: OnceLock<Option<Arc<UnitTable>>>,
 }
 
 /// `y0 psi + yT (1 - psi)` for constant `y0 = a` and `yT = b` (m) without the intermediate
@@ -302,6 +307,7 @@ impl Planner {
             horizon: (start, stop),
             factorial,
             transition,
+            unit_table: OnceLock::new(),
         };
         planner.check_trajectories()?;
         let tail = planner.series_tail();
@@ -558,11 +564,64 @@ impl Planner {
         self.input_derivatives_and_tip(t, out).0
     }
 
-    /// [`Self::input_derivatives`] and, from the same jet of `y`, the planned tip position and
-    /// rotation `[y1, y2]` at `t` (one jet evaluation instead of two with [`Self::sample`]).
+    /// [`Self::input_derivatives`] and the planned tip position and rotation `[y1, y2]` at `t`.
+    ///
+    /// During the move of a plan with constant `y0`, `yT` and the Gevrey bump (no weighted
+    /// transition), for at most [`TABLE_DERIVATIVES`] derivatives, from the interpolated unit
+    /// step ([`Self::unit_table`], built on the first such call, about 1 ms):
+    /// `y0 R + (yT - y0) U(t - t0)`, within [`crate::unit_table::ACCURACY`] of each quantity's
+    /// maximum over the move, or the exact jets' own rounding noise where that is larger (not
+    /// bitwise the exact path's). Everywhere else, and when no
+    /// table converges, [`Self::input_derivatives_and_tip_exact`].
     pub fn input_derivatives_and_tip(&self, t: f64, out: &mut [f64]) -> (usize, [f64; 2]) {
+        match self.tabled_outputs(t, out) {
+            Some(r) => r,
+            None => self.input_derivatives_and_tip_exact(t, out),
+        }
+    }
+
+    /// [`Self::input_derivatives`] and, from the same jet of `y`, the planned tip position and
+    /// rotation `[y1, y2]` at `t` (one jet evaluation instead of two with [`Self::sample`]),
+    /// always from the exact jets.
+    pub fn input_derivatives_and_tip_exact(&self, t: f64, out: &mut [f64]) -> (usize, [f64; 2]) {
         let y = self.flat_output_jet(t, self.output_jet_order(out.len()));
         self.outputs_from_flat_jet(&y, out)
+    }
+
+    /// The interpolated outputs of a unit step `1 - psi` of this planner's bump
+    /// ([`crate::unit_table`]), built on the first call (about 1 ms); `None` for a planner
+    /// with a weighted transition, or when the interpolant does not converge.
+    pub fn unit_table(&self) -> Option<&UnitTable> {
+        if self.transition.is_some() {
+            return None;
+        }
+        self.unit_table
+            .get_or_init(|| UnitTable::new(self).map(Arc::new))
+            .as_deref()
+    }
+
+    /// The outputs from the unit table where [`Self::input_derivatives_and_tip`] uses it.
+    fn tabled_outputs(&self, t: f64, out: &mut [f64]) -> Option<(usize, [f64; 2])> {
+        let tau = t - self.config.t0;
+        let inside = tau > 0.0 && tau < self.config.duration;
+        if !inside || out.len() > TABLE_DERIVATIVES || self.transition.is_some() {
+            return None;
+        }
+        let a = self.config.y0.as_constant()?;
+        let b = self.config.yt.as_constant()?;
+        if !(a.is_finite() && b.is_finite()) {
+            return None;
+        }
+        let table = self.unit_table()?;
+        let u = table.eval(tau);
+        let rest = table.rest();
+        let amplitude = b - a;
+        for ((o, r), v) in out.iter_mut().zip(rest).zip(&u) {
+            *o = a * r + amplitude * v;
+        }
+        let tip =
+            [TABLE_DERIVATIVES, TABLE_DERIVATIVES + 1].map(|q| a * rest[q] + amplitude * u[q]);
+        Some((out.len(), tip))
     }
 
     /// The order of the flat output's jet [`Self::outputs_from_flat_jet`] needs for `len`
