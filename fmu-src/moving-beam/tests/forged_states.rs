@@ -188,6 +188,15 @@ fn forged_parameters_are_refused_by_name() {
 
 /// The model's own part: input derivatives, the carried minimal move, the mode count (bounded
 /// before anything is allocated), the modal state; nothing may be left over.
+/// The mode count `modes - 1` and the first `modes - 1` values of `eta` and of `eta_dot` from
+/// the saved `values` (`eta` then `eta_dot`, `modes` each).
+fn fewer_modes(values: &[u8], modes: usize) -> Vec<u8> {
+    let mut out = (modes as u64 - 1).to_le_bytes().to_vec();
+    out.extend_from_slice(&values[..8 * (modes - 1)]);
+    out.extend_from_slice(&values[8 * modes..8 * (2 * modes - 1)]);
+    out
+}
+
 #[test]
 fn forged_dynamic_states_are_refused() {
     let (m, bytes) = saved(&[], None, 100);
@@ -208,10 +217,11 @@ fn forged_dynamic_states_are_refused() {
         (16, 1, vec![2], "cmd.position"),
         (16 + C, 1, vec![2], "minimal move flag"),
         (17 + C, 8, u64::MAX.to_le_bytes().to_vec(), "mode count"),
+        // One mode fewer, its eta and eta_dot left out (the rest parses as saved).
         (
             17 + C,
-            8,
-            (modes as u64 - 1).to_le_bytes().to_vec(),
+            8 + 16 * modes,
+            fewer_modes(&model[eta..eta + 16 * modes], modes),
             "modes",
         ),
         (eta, 8, f64b(f64::NAN), "eta"),
