@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The FMU's hot path side by side with a reference commit (default: main), through the C ABI.
 #
-#   bash tests/perf/hotpath_compare.sh [REF]          # about 10 minutes on 2 cores
+#   bash tests/perf/hotpath_compare.sh [REF]              # about 10 minutes on 2 cores
+#   bash tests/perf/hotpath_compare.sh --tolerance [REF]  # outputs compared with their differences
 #
 # 1. Builds REF's sources (git archive into a temporary directory) with this checkout's three
 #    measurement files copied in (they call only the exported C functions, so they build on any
@@ -9,7 +10,11 @@
 #    dump_outputs.rs and hotpath.rs.
 # 2. Outputs: dump_outputs of both builds (every Real, Integer and Boolean output and the output
 #    derivatives at every communication point of its runs, as bits) compared byte for byte; the
-#    script stops at the first difference.
+#    script stops at the first difference. With --tolerance (a change that is accurate but not
+#    bitwise, e.g. an interpolated evaluation) it reports instead, per run, the largest absolute
+#    difference of every Real output (and output derivative) that differs, with the largest
+#    magnitude of that output in the run and their ratio; the runs, the communication times and
+#    every Integer and Boolean output must still be equal (the script stops otherwise).
 # 3. Figures: RUNS (default 5) rounds of the hotpath example, REF then this checkout, then
 #    CRITERION_RUNS (default 2) rounds of the criterion bench, REF then this checkout; prints the
 #    medians over the rounds and the ratios REF / this.
@@ -18,6 +23,11 @@
 # built, default a new temporary directory; its target/release is seeded from this checkout's
 # when it has none, which saves rebuilding the dependencies).
 set -euo pipefail
+mode=bitwise
+if [ "${1:-}" = --tolerance ]; then
+    mode=tolerance
+    shift
+fi
 ref=${1:-main}
 runs=${RUNS:-5}
 criterion_runs=${CRITERION_RUNS:-2}
@@ -47,13 +57,65 @@ build "$root" "$CARGO_TARGET_DIR"
 
 "$work/target/release/examples/dump_outputs" >"$work/outputs.ref"
 "$CARGO_TARGET_DIR/release/examples/dump_outputs" >"$work/outputs.this"
-if ! cmp -s "$work/outputs.ref" "$work/outputs.this"; then
-    echo "outputs differ from $ref:"
-    cmp "$work/outputs.ref" "$work/outputs.this" || true
-    diff "$work/outputs.ref" "$work/outputs.this" | head -4 | cut -c1-200
-    exit 1
+if [ $mode = tolerance ]; then
+    python3 - "$work/outputs.ref" "$work/outputs.this" "$ref" <<'PY'
+import struct, sys
+
+def runs(path):
+    """Column names and the runs: (header, [(time bits, reals, integers and booleans)])."""
+    names, out = {}, []
+    for line in open(path):
+        line = line.rstrip("\n")
+        if line.startswith("## "):
+            kind, _, rest = line[3:].partition(" ")
+            names[kind] = rest.split()
+        elif line.startswith("# "):
+            out.append((line[2:], []))
+        else:
+            f = line.split()
+            nr = len(names["real"])
+            reals = [struct.unpack("<d", struct.pack("<Q", int(x, 16)))[0] for x in f[1:1 + nr]]
+            out[-1][1].append((f[0], reals, f[1 + nr:]))
+    return names, out
+
+(names, ref), (names2, this) = runs(sys.argv[1]), runs(sys.argv[2])
+if names != names2 or [r[0] for r in ref] != [r[0] for r in this]:
+    sys.exit("the two builds dump different columns or runs")
+real = names["real"]
+points = 0
+print(f"outputs against {sys.argv[3]}: the largest absolute difference per run of every Real "
+      "output that is not bitwise equal (max |ref|: its largest magnitude in the run)")
+for (name, a), (_, b) in zip(ref, this):
+    if len(a) != len(b):
+        sys.exit(f"{name}: {len(a)} against {len(b)} communication points")
+    diff = [0.0] * len(real)
+    peak = [0.0] * len(real)
+    for (ta, ra, ia), (tb, rb, ib) in zip(a, b):
+        points += 1
+        if ta != tb or ia != ib:
+            sys.exit(f"{name}: t bits {ta} / {tb}: time, Integer or Boolean outputs differ")
+        for k, (x, y) in enumerate(zip(ra, rb)):
+            if struct.pack("<d", x) != struct.pack("<d", y):
+                diff[k] = max(diff[k], abs(x - y)) if x == x and y == y else float("inf")
+            peak[k] = max(peak[k], abs(x))
+    differ = [k for k in range(len(real)) if diff[k] > 0 or diff[k] != diff[k]]
+    print(f"\n{name}: {len(differ)} of {len(real)} Real columns differ, the others bitwise equal")
+    if differ:
+        print("| output | max abs difference | max abs ref | ratio |\n|---|---|---|---|")
+        for k in sorted(differ, key=lambda k: -(diff[k] / peak[k] if peak[k] else float("inf"))):
+            ratio = diff[k] / peak[k] if peak[k] else float("inf")
+            print(f"| {real[k]} | {diff[k]:.3e} | {peak[k]:.3e} | {ratio:.1e} |")
+print(f"\n{points} communication points, {len(ref)} runs: times, Integer and Boolean outputs equal")
+PY
+else
+    if ! cmp -s "$work/outputs.ref" "$work/outputs.this"; then
+        echo "outputs differ from $ref:"
+        cmp "$work/outputs.ref" "$work/outputs.this" || true
+        diff "$work/outputs.ref" "$work/outputs.this" | head -4 | cut -c1-200
+        exit 1
+    fi
+    echo "outputs: bitwise identical to $ref ($(grep -vc '^#' "$work/outputs.this") communication points, $(grep -c '^# ' "$work/outputs.this") runs)"
 fi
-echo "outputs: bitwise identical to $ref ($(grep -vc '^#' "$work/outputs.this") communication points, $(grep -c '^# ' "$work/outputs.this") runs)"
 
 : >"$work/hotpath.json"
 for i in $(seq "$runs"); do

@@ -12,6 +12,7 @@
 //! and the acceleration's input derivatives set at every communication point; each at 1 ms and
 //! at 10 ms steps, and the default experiment once more with the outputs read only every 7th
 //! step (outputs that are computed when read must not depend on which points were read).
+//! The first three lines (`## real`, `## integer`, `## boolean`) name the columns.
 
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::fmt::Write as _;
@@ -145,6 +146,33 @@ fn outputs() -> Outputs {
         boolean: of(VarType::Boolean),
         derivative,
     }
+}
+
+/// The names of the columns: `## real` with the Real outputs and then each output derivative
+/// (`name'` order 1, `name''` order 2), `## integer`, `## boolean`, in the order of [`dump`].
+fn header(o: &Outputs) -> String {
+    let name = |r: &u32| {
+        MovingBeam::DEFINITION
+            .variables
+            .iter()
+            .find(|v| v.value_reference == *r && v.causality == Causality::Output)
+            .map_or("?", |v| v.name)
+            .to_string()
+    };
+    let real: Vec<String> = o
+        .real
+        .iter()
+        .map(name)
+        .chain(o.derivative.iter().map(|r| name(r) + "'"))
+        .chain(o.derivative.iter().map(|r| name(r) + "''"))
+        .collect();
+    let list = |v: &[u32]| v.iter().map(name).collect::<Vec<_>>().join(" ");
+    format!(
+        "## real {}\n## integer {}\n## boolean {}\n",
+        real.join(" "),
+        list(&o.int),
+        list(&o.boolean)
+    )
 }
 
 /// One line: the time's bits and every output's.
@@ -327,7 +355,7 @@ fn main() {
             Events::Inputs,
         ),
     ];
-    let mut text = String::new();
+    let mut text = header(&o);
     for (name, params, events) in cases {
         for h in [1e-3, 1e-2] {
             let r = Run {
