@@ -10,7 +10,7 @@ use sha2::{Digest, Sha256};
 /// Magic at the start of every serialized state.
 pub const MAGIC: [u8; 8] = *b"RSFMI2ST";
 /// Format version written by this layer.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 const CHECKSUM_LEN: usize = 32;
 /// The shortest possible envelope (empty GUID, empty body).
 pub const MIN_LEN: usize = 8 + 4 + 4 + 8 + CHECKSUM_LEN;

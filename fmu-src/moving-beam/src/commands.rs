@@ -1,8 +1,10 @@
 //! Run-time motion commands: the schedule `planner.schedule` and the input `cmd.position`.
 //!
 //! Each command starts a new move at its time from the current planned motion to rest at its
-//! target (`planner::MoveChain`: the flat output gains `(target - y_old(end)) Phi(t - t1)`,
-//! lasting `planner.T`). A schedule is `"t1:y1; t2:y2; ..."` (time in s : target in m),
+//! target (`planner::MoveChain`: the flat output gains `(target - y_old(end)) Phi(t - t1)`),
+//! lasting `planner.T` with `planner.timing = fixed`, or with `minimal` the shortest whose
+//! planned cart motion, summed with the moves still running, respects `limits.*` (planned when
+//! the command arrives: a schedule entry when the step that reaches it starts). A schedule is `"t1:y1; t2:y2; ..."` (time in s : target in m),
 //! entries separated by `;`, blanks ignored, an empty string (the default) is none.
 
 use crate::errors::limit_parameter;
@@ -108,8 +110,10 @@ pub fn check_target(limits: &DriveLimits, x: f64) -> Result<(), String> {
 
 /// Validate a parsed schedule for the experiment starting at `start` (s): ordered (strictly
 /// increasing times), not before the start, within `MAX_TIME`, targets inside the travel,
-/// commands possible on the plan (fixed timing, constant `planner.yT`, a converging series),
-/// and at most `MAX_STEPS` moves within any `planner.T`.
+/// commands possible on the plan (a constant `planner.yT`; with fixed timing a converging
+/// series), and with fixed timing at most `MAX_STEPS` moves within any `planner.T` (with
+/// minimal timing the moves' durations are known only once planned: an entry beyond
+/// `MAX_STEPS` running moves is then a warning when it is due).
 pub fn validate(
     entries: &[Entry],
     start: f64,
@@ -119,13 +123,6 @@ pub fn validate(
 ) -> Result<(), ModelError> {
     if entries.is_empty() {
         return Ok(());
-    }
-    if timing == Timing::Minimal {
-        return Err(refuse(
-            "is not supported with planner.timing = minimal yet (each command's move would need \
-             its own minimal-time search); use planner.timing = fixed"
-                .into(),
-        ));
     }
     chain
         .commands_allowed()
@@ -155,8 +152,10 @@ pub fn validate(
         }
         check_target(limits, e.target)
             .map_err(|r| refuse(format!("entry {n} ({} s : {} m): {r}", e.time, e.target)))?;
+        // With minimal timing each move's duration is known only once it is planned (when its
+        // entry is due): more than MAX_STEPS moves at once are then a warning at that time.
         let first_overlapping = entries[..k].partition_point(|f| f.time <= e.time - big_t);
-        if k + 1 - first_overlapping > MAX_STEPS {
+        if timing == Timing::Fixed && k + 1 - first_overlapping > MAX_STEPS {
             return Err(refuse(format!(
                 "entry {n} at t = {} s: more than {MAX_STEPS} moves within planner.T = {big_t} s",
                 e.time
@@ -182,7 +181,7 @@ fn short(x: f64) -> String {
 /// (exit of initialization, a few ms) so that the first command's check of its combined
 /// motion ([`warn_combined_limits`]) is the bound of about a microsecond, not this measurement.
 pub fn prepare_limit_checks(chain: &MoveChain, limits: &DriveLimits) {
-    if limits.any_rate() && chain.commands_allowed().is_ok() {
+    if limits.any_rate() && !chain.minimal_commands() && chain.commands_allowed().is_ok() {
         chain.unit_step_rates();
     }
 }
@@ -206,7 +205,8 @@ pub fn warn_combined_limits(
     notes: &mut Notes,
 ) {
     let new = taken(chain).saturating_sub(before) as usize;
-    if new == 0 || !(limits.any_rate() || limits.has_travel()) {
+    if new == 0 || !(limits.any_rate() || limits.has_travel()) || chain.minimal_commands() {
+        // Minimal moves respect the limits with the moves running with them by construction.
         return;
     }
     let steps = &chain.state().steps;

@@ -314,11 +314,13 @@ impl Model for MovingBeam {
             w.f64s(&sim.state.eta_dot);
             let (chain, next_entry) = sim.commands_state();
             w.u64(next_entry as u64);
-            w.f64s(&[chain.time, chain.folded]);
+            w.f64s(&[chain.time, chain.folded, chain.folded_duration]);
             w.u64(chain.folded_count);
             w.u64(chain.steps.len() as u64);
             for s in &chain.steps {
-                w.f64s(&[s.start, s.amplitude]);
+                w.f64s(&[s.start, s.amplitude, s.duration]);
+                w.u64(s.weights.len() as u64);
+                w.f64s(&s.weights);
             }
         }
     }
@@ -364,13 +366,22 @@ impl Model for MovingBeam {
 /// [`Sim::restore`]).
 fn read_commands(r: &mut Reader<'_>) -> Result<(ChainState, usize), ModelError> {
     let next_entry = r.count("next schedule entry", usize::MAX)?;
-    let [time, folded] = r.f64_array::<2>("command chain")?;
+    let [time, folded, folded_duration] = r.f64_array::<3>("command chain")?;
     let folded_count = r.u64("folded moves")?;
     let n = r.count("command moves", MAX_STEPS)?;
     let steps = (0..n)
         .map(|_| {
-            let [start, amplitude] = r.f64_array::<2>("command move")?;
-            Ok(Step { start, amplitude })
+            let [start, amplitude, duration] = r.f64_array::<3>("command move")?;
+            let k = r.count("command move weights", MAX_FUNCTIONS)?;
+            let weights = (0..k)
+                .map(|_| r.f64("command move weight"))
+                .collect::<Result<Vec<f64>, _>>()?;
+            Ok(Step {
+                start,
+                amplitude,
+                duration,
+                weights,
+            })
         })
         .collect::<Result<Vec<Step>, ModelError>>()?;
     Ok((
@@ -378,6 +389,7 @@ fn read_commands(r: &mut Reader<'_>) -> Result<(ChainState, usize), ModelError> 
             time,
             folded,
             folded_count,
+            folded_duration,
             steps,
         },
         next_entry,

@@ -43,6 +43,9 @@ pub struct Motion {
     /// The minimal move as plain data (carried in the FMU state so that a restore continues
     /// with the same move, bitwise, without searching again).
     pub shape: Option<Move>,
+    /// The optimizer the minimal move was found with (its derivative grid and generating
+    /// functions built), for the commands' minimal moves; `None` when no search ran.
+    pub optimizer: Option<TimeOptimizer>,
 }
 
 /// Whether the fixed-duration move of a report exceeds a limit (`limits.exceeded`).
@@ -112,6 +115,7 @@ pub fn plan(
 ) -> Result<Motion, ModelError> {
     let limits = drive_limits(p)?;
     let timing = timing(p)?;
+    let mut used = None;
     let plan = match (timing, carried) {
         (Timing::Fixed, Some(_)) => {
             return Err(ModelError::State(
@@ -123,6 +127,7 @@ pub fn plan(
                 planner: Planner::new(config).map_err(|e| plan_error(e, beam))?,
                 report: None,
                 shape: None,
+                optimizer: None,
             });
         }
         (Timing::Minimal, Some(mv)) => {
@@ -134,8 +139,10 @@ pub fn plan(
         (_, None) => {
             let mut optimizer = TimeOptimizer::new(&OptimizerSettings::default())
                 .map_err(|e| ModelError::Initialization(e.to_string()))?;
-            plan_with_limits_for(config, &limits, timing, &mut optimizer, input)
-                .map_err(|e| limit_error(e, beam))?
+            let plan = plan_with_limits_for(config, &limits, timing, &mut optimizer, input)
+                .map_err(|e| limit_error(e, beam))?;
+            used = Some(optimizer);
+            plan
         }
     };
     check_travel(&plan.planner, &limits)?;
@@ -143,6 +150,7 @@ pub fn plan(
         planner: plan.planner,
         report: Some(plan.report),
         shape: plan.shape,
+        optimizer: used,
     })
 }
 

@@ -3,7 +3,7 @@
 //! commands (`planner.schedule`, `cmd.position`) as a chain of moves on the plan.
 
 use crate::commands::{self, Entry};
-use crate::errors::{beam_error, plan_error, BeamNames, PLANNER_MODEL, PLANT};
+use crate::errors::{beam_error, limit_error, plan_error, BeamNames, PLANNER_MODEL, PLANT};
 use crate::feedforward;
 use crate::motion::{self, Motion};
 use crate::variables::{Params, MAX_DOFS, OMEGAS, PAPER_FD_STEP, PLANNER_OMEGAS, SHAPE_INTERVALS};
@@ -17,7 +17,7 @@ use fmu_core::model::Notes;
 use fmu_core::{Experiment, ModelError};
 use planner::{
     BeamProfile, ChainState, DriveLimits, Expr, Horizon, LimitReport, Move, MoveChain, MoveStatus,
-    PlannerConfig,
+    OptimizerSettings, PlannerConfig, TimeOptimizer, Timing,
 };
 use std::cell::Cell;
 use std::sync::Arc;
@@ -263,15 +263,28 @@ impl Plan {
             n_terms: count("planner.N", p.n_terms)?,
             horizon: horizon(experiment),
         };
-        let motion = motion::plan(p, &config, carried, names, feedforward::cart_input(p)?)?;
+        let input = feedforward::cart_input(p)?;
+        let motion = motion::plan(p, &config, carried, names, input)?;
         let limits = motion::drive_limits(p)?;
         let timing = motion::timing(p)?;
         let Motion {
             planner,
             report,
             shape: minimal_move,
+            optimizer,
         } = motion;
-        let chain = MoveChain::new(planner);
+        let mut chain = MoveChain::new(planner);
+        if timing == Timing::Minimal {
+            // The commands' moves are minimal too, planned on the same optimizer.
+            let optimizer = match optimizer {
+                Some(o) => o,
+                None => TimeOptimizer::new(&OptimizerSettings::default())
+                    .map_err(|e| ModelError::Initialization(e.to_string()))?,
+            };
+            chain = chain
+                .with_minimal_commands(limits, input, optimizer)
+                .map_err(|e| limit_error(e, names))?;
+        }
         let schedule = commands::parse(&p.schedule)?;
         commands::validate(&schedule, experiment.start_time, &limits, timing, &chain)?;
         Ok(Plan {
@@ -368,6 +381,36 @@ fn step_errors(
         reason,
     };
     (fail, discard)
+}
+
+/// `[a, b]` (s) cut at the multiples `k dt` of the plant's longest smooth sub-step that lie
+/// inside it (more than `1e-9 dt` from either end): the sub-steps' nodes are then the same
+/// whatever the communication steps (1 ms and 10 ms steps meet the same nodes, also after a
+/// move that ends between two points), and a step that is already one grid interval is one
+/// piece. Each piece is at most `dt` long, so [`Plant::step_smooth`] takes it in one sub-step.
+fn aligned_pieces(a: f64, b: f64, dt: f64) -> impl Iterator<Item = (f64, f64)> {
+    let tol = 1e-9 * dt;
+    let first = (a / dt).floor() + 1.0;
+    let mut x = a;
+    let mut k = first;
+    std::iter::from_fn(move || {
+        if x >= b {
+            return None;
+        }
+        let mut y = b;
+        // At most a few nodes within the tolerance of `x` are skipped.
+        while k * dt < b - tol {
+            let node = k * dt;
+            k += 1.0;
+            if node > x + tol {
+                y = node;
+                break;
+            }
+        }
+        let piece = (x, y);
+        x = y;
+        Some(piece)
+    })
 }
 
 impl Sim {
@@ -605,10 +648,6 @@ impl Sim {
                 "next schedule entry {next_entry} does not fit t = {time} s"
             )));
         }
-        self.chain
-            .restore(chain)
-            .map_err(|e| ModelError::State(e.to_string()))?;
-        self.next_entry = next_entry;
         if state.modes() != self.plant.modes() {
             return Err(ModelError::State(format!(
                 "state has {} modes, the model {}",
@@ -624,6 +663,10 @@ impl Sim {
         if !finite {
             return Err(ModelError::State("modal state is not finite".into()));
         }
+        self.chain
+            .restore(chain)
+            .map_err(|e| ModelError::State(e.to_string()))?;
+        self.next_entry = next_entry;
         if state.time.to_bits() != time.to_bits() {
             return Err(ModelError::State(format!(
                 "modal state at t = {} s, the instance at t = {time} s",
@@ -737,7 +780,9 @@ impl Sim {
             .fold(0, usize::saturating_add);
         let n_terms = chain.planner().config().n_terms;
         // A shaped input evaluates the flat output (with every step) once per impulse.
-        let held = chain.state().steps.len();
+        // A minimal step's weighted transition costs about three bump jets (its quadrature
+        // and Legendre jets besides the bump's).
+        let held = chain.state().steps.len() * if chain.minimal_commands() { 3 } else { 1 };
         let impulses = chain.shaper().map_or(0, |s| s.len());
         let per = substep_work(self.plant.modes(), n_terms)
             + held * step_work(n_terms)
@@ -755,12 +800,23 @@ impl Sim {
             // When the last call is at the step end its tip values are the outputs'.
             tip = Some(chain.input_derivatives_and_tip(tau, out).1);
         };
+        let grid = self.plant.config().max_substep;
         for (a, b, quiet) in chain.segments(t, end) {
             let (stepper, state) = (&mut self.stepper, &mut self.next);
             if quiet {
                 self.plant.step_linear(stepper, state, b - a, 0.0, 0.0)
             } else {
-                self.plant.step_smooth(stepper, state, b - a, &mut accel)
+                aligned_pieces(a, b, grid).try_for_each(|(x, y)| {
+                    // A whole grid interval is taken as the grid's length: one set of
+                    // propagators serves every such piece (their lengths differ in the last
+                    // bits only).
+                    let h = if ((y - x) - grid).abs() <= 1e-9 * grid {
+                        grid
+                    } else {
+                        y - x
+                    };
+                    self.plant.step_smooth(stepper, state, h, &mut accel)
+                })
             }
             .map_err(fail)?;
         }

@@ -262,7 +262,7 @@ fmu_core::variable_table! {
         /// `planner.schedule`: run-time commands given in advance, `"t1:y1; t2:y2; ..."`
         /// (time s : target m), strictly increasing times from the start time, targets inside
         /// the travel; empty: none (`crate::commands`).
-        schedule: String = param("planner.schedule", 56, "Commands given in advance, \"t1:y1; t2:y2; ...\" (s : m): at each time a new move of planner.T starts from the current planned motion to rest at the target (planner.timing = fixed, constant planner.yT); empty = none", string(""));
+        schedule: String = param("planner.schedule", 56, "Commands given in advance, \"t1:y1; t2:y2; ...\" (s : m): at each time a new move starts from the current planned motion to rest at the target, lasting planner.T (planner.timing = fixed) or the shortest within limits.* with the running moves (minimal); needs a constant planner.yT; empty = none", string(""));
         /// `limits.velocity`, m/s (0: none).
         velocity_limit: f64 = param("limits.velocity", 50, "Largest |velocity| of the planned cart motion; 0 = no limit", rate("m/s"));
         /// `limits.acceleration`, m/s^2 (0: none).
@@ -305,7 +305,7 @@ fmu_core::variable_table! {
             => Access::Real(RealAccess::new(|m: &MovingBeam| Ok(m.cart.value(2)))
                 .settable(|m: &mut MovingBeam, x| { m.cart.set(2, x); Ok(()) })
                 .input_derivatives(MovingBeam::set_acceleration_derivative)),
-        discrete_input("cmd.position", vr::CMD_POSITION, "Commanded position: from the first time it is set, each change of value at a communication point starts a new move of planner.T from the current planned motion to rest at it (outside limits.positionMin/Max: ignored with a warning)", "m")
+        discrete_input("cmd.position", vr::CMD_POSITION, "Commanded position: from the first time it is set, each change of value at a communication point starts a new move from the current planned motion to rest at it, lasting planner.T (planner.timing = fixed) or the shortest within limits.* (minimal); outside limits.positionMin/Max: ignored with a warning", "m")
             => Access::Real(RealAccess::new(|m: &MovingBeam| Ok(m.command.unwrap_or(0.0)))
                 .settable(MovingBeam::set_command)),
         output("drive.position", 100, "Cart position actually applied", Some("m"), POS)
@@ -372,8 +372,8 @@ fmu_core::variable_table! {
         output("shape.v8", 136, "w_t at x = 8L/10", Some("m/s"), VEL_QD) => Access::real(|m: &MovingBeam| m.shape_v(8)),
         output("shape.v9", 137, "w_t at x = 9L/10", Some("m/s"), VEL_QD) => Access::real(|m: &MovingBeam| m.shape_v(9)),
         output("shape.v10", 138, "w_t at x = L (clamp)", Some("m/s"), VEL_QD) => Access::real(|m: &MovingBeam| m.shape_v(10)),
-        output("move.duration", 140, "Duration of the current move: planner.T, or the minimal move's (planner.timing = minimal), plus the input shaper's length (ff.method = zv, zvd, ei)", Some("s"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.chain.move_duration())),
+        output("move.duration", 140, "Duration of the latest move started (the planner.* move before any command): planner.T, or that move's minimal duration (planner.timing = minimal), plus the input shaper's length (ff.method = zv, zvd, ei)", Some("s"), NONE)
+            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.move_status().duration)),
         output("move.target", 143, "Position the moves started so far come to rest at (the last command's target, or planner.yT's value)", Some("m"), NONE)
             => Access::real(|m: &MovingBeam| m.computed(|s, _| s.move_status().target)),
         output("move.remaining", 145, "Time until the last running move ends (0 at rest)", Some("s"), NONE)

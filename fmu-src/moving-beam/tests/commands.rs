@@ -285,38 +285,6 @@ fn a_command_outside_the_travel_is_a_warning_and_ignored() {
 
 #[test]
 fn commands_where_the_plan_cannot_take_them_are_refused() {
-    // Minimal timing with a schedule: refused, naming the parameter.
-    let (mut m, _) = instance::<MovingBeam>();
-    m.setup_experiment(0.0, None).unwrap();
-    m.enter_initialization_mode().unwrap();
-    for (name, value) in [
-        ("planner.timing", Value::String("minimal")),
-        ("limits.acceleration", Value::Real(1.0)),
-        ("planner.schedule", Value::String("5:0.1")),
-    ] {
-        set(&mut m, name, &value).unwrap();
-    }
-    let e = m.exit_initialization_mode().unwrap_err().to_string();
-    assert!(
-        e.contains("planner.schedule") && e.contains("minimal"),
-        "{e}"
-    );
-    // Minimal timing and cmd.position: a warning naming the reason, the move runs as planned.
-    let (mut m, log) = start(&[
-        ("planner.timing", Value::String("minimal")),
-        ("limits.acceleration", Value::Real(1.0)),
-    ]);
-    let status = m
-        .set_real(&[vr::<MovingBeam>("cmd.position")], &[0.1])
-        .unwrap();
-    assert_eq!(status, Status::Warning);
-    assert!(log
-        .0
-        .borrow()
-        .iter()
-        .any(|(_, _, msg)| msg.contains("cmd.position") && msg.contains("fixed timing")));
-    m.do_step(0.0, 0.1).unwrap();
-    assert_eq!(integer(&m, "move.count"), 1);
     // A plan that never comes to rest: a schedule is refused, cmd.position ignored.
     let moving = [("planner.yT", Value::String("0.01*sin(t)"))];
     let (mut m, _) = instance::<MovingBeam>();

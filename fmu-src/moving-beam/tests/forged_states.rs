@@ -195,9 +195,10 @@ fn forged_dynamic_states_are_refused() {
     let model = &body[r.clone()];
     // jerk, snap (16 bytes), cmd.position and its last seen value (2 x flag + f64: C bytes),
     // minimal move flag (1), mode count (8), eta, eta_dot, then the command chain (next
-    // schedule entry, clock, folded sum, folded count, move count: CHAIN bytes with no move).
+    // schedule entry, clock, folded sum, duration of the latest folded move, folded count, move
+    // count: CHAIN bytes with no move).
     const C: usize = 18;
-    const CHAIN: usize = 40;
+    const CHAIN: usize = 48;
     assert_eq!(model[16 + C], 0, "no minimal move with the fixed timing");
     let modes = u64::from_le_bytes(model[17 + C..25 + C].try_into().unwrap()) as usize;
     assert_eq!(model.len(), 25 + C + 16 * modes + CHAIN);
@@ -283,6 +284,71 @@ fn forged_minimal_moves_are_refused() {
         (49 + C, 8, f64b(1e300), "carried minimal move"),
     ];
     for (at, len, new, needle) in cases {
+        refused(&m, &edit_model(&bytes, at, len, &new), needle, needle);
+    }
+}
+
+/// The moves of commands carried in the state (minimal timing: each with its own duration
+/// and weights; fixed timing: planner.T and no weights): a bad count, a non-finite, wrong-sized
+/// or unnormalized set of weights, a duration not of this timing are refused.
+#[test]
+fn forged_command_moves_are_refused() {
+    let minimal = [
+        ("planner.timing", Value::String("minimal")),
+        ("limits.velocity", Value::Real(0.5)),
+        ("limits.acceleration", Value::Real(2.0)),
+        ("limits.jerk", Value::Real(20.0)),
+        (
+            "planner.schedule",
+            Value::String("0.6:0.2; 1.2:-0.1; 4:0.15"),
+        ),
+    ];
+    // At 1.5 s the moves of the first two commands run (the planner's own has ended).
+    let (m, bytes) = saved(&minimal, Some(5.0), 1500);
+    m.deserialize(&bytes).unwrap();
+    let (body, r) = model_part(&bytes);
+    let model = &body[r];
+    // The last held move: start, amplitude, duration, weight count, weights.
+    let n = u64::from_le_bytes(
+        model[model.len() - 8 * 25..model.len() - 8 * 24]
+            .try_into()
+            .unwrap(),
+    );
+    assert_eq!(n, 24, "the last move has the basis' 24 weights");
+    let last = model.len() - 8 * 28;
+    let weight = |j: usize| {
+        let at = last + 32 + 8 * j;
+        f64::from_le_bytes(model[at..at + 8].try_into().unwrap())
+    };
+    let cases: Vec<(usize, usize, Vec<u8>, &str)> = vec![
+        (last + 16, 8, f64b(-1.0), "duration"),
+        (last + 16, 8, f64b(f64::NAN), "command move"),
+        (
+            last + 24,
+            8,
+            u64::MAX.to_le_bytes().to_vec(),
+            "command move weights",
+        ),
+        (last + 24, 8, 23u64.to_le_bytes().to_vec(), "weights"),
+        (last + 32, 8, f64b(f64::NAN), "command move weight"),
+        (last + 32, 8, f64b(1e300), "normalization"),
+        (last + 32, 8, f64b(2.0 * weight(0) + 1.0), "normalization"),
+    ];
+    for (at, len, new, needle) in cases {
+        refused(&m, &edit_model(&bytes, at, len, &new), needle, needle);
+    }
+    // Fixed timing: a move carries planner.T bitwise and no weights.
+    let fixed = [("planner.schedule", Value::String("0.6:0.2; 1.2:-0.1"))];
+    let (m, bytes) = saved(&fixed, Some(5.0), 1500);
+    let (body, r) = model_part(&bytes);
+    let model = &body[r];
+    let last = model.len() - 32;
+    assert_eq!(&model[last + 24..], &0u64.to_le_bytes(), "no weights");
+    let one_weight = [1u64.to_le_bytes().to_vec(), f64b(1.0)].concat();
+    for (at, len, new, needle) in [
+        (last + 16, 8, f64b(2.5), "duration"),
+        (last + 24, 8, one_weight, "weights"),
+    ] {
         refused(&m, &edit_model(&bytes, at, len, &new), needle, needle);
     }
 }

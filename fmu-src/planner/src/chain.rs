@@ -21,33 +21,68 @@
 //! [`MAX_STEPS`]) however many commands arrive. Evaluations are valid at times not before the
 //! chain's clock ([`ChainState::time`], the latest command or fold).
 //!
-//! Requirements: fixed timing (the planner's Gevrey bump, not a weighted transition), a
-//! constant `planner.yT` (a plan that never comes to rest has no `y_old(end)`), and a series
-//! that converges for the step's shape ([`Planner::unit_step_tail`], the same test as
-//! [`Planner::new`]'s).
+//! Requirements: a constant `planner.yT` (a plan that never comes to rest has no
+//! `y_old(end)`), and either fixed timing (every step the planner's Gevrey bump, whose series
+//! must converge for the step's shape: [`Planner::unit_step_tail`], the same test as
+//! [`Planner::new`]'s) or minimal timing ([`MoveChain::with_minimal_commands`]).
+//!
+//! With minimal timing each command's step is the shortest within the drive limits with the
+//! running motion taken into account: `A Phi((t - t1) / T1)` with its own duration `T1` and
+//! weighted transition `Phi` ([`crate::shape`]), found by [`TimeOptimizer::minimal_move`] with
+//! the chain's motion as it stands at `t1` as the base ([`Base::Motion`]: every earlier step
+//! and the planner's own move). The limits then hold for the sum of every move that overlaps:
+//! the base is fixed when a command arrives (the commands come in order of time, and a later
+//! command only adds to the motion after its own start, where its program includes the sum).
+//! The weights and duration are the step's plain data (an FMU state carries them; a restore
+//! continues bitwise without a new search).
 
+use crate::bump::MAX_DURATION;
 use crate::error::PlanError;
 use crate::jet::Jet;
-use crate::limits::{DriveLimits, Limit, Peak, Peaks};
-use crate::mintime::LIMIT_TOLERANCE;
+use crate::limits::{DriveLimits, Limit, LimitError, Peak, Peaks};
+use crate::mintime::{Base, MoveRequest, TimeOptimizer, LIMIT_TOLERANCE};
 use crate::plan::{PlanSample, Planner, MAX_TIME, SERIES_TOLERANCE};
+use crate::shape::{transition_jet_in_time, TransitionBasis};
 use crate::shaper::{Shaper, MAX_DERIVATIVES};
-use crate::timing::{peaks_of, PEAK_SAMPLES};
-use std::sync::OnceLock;
+use crate::timing::{peaks_of, CartInput, NORMALIZATION_TOLERANCE, PEAK_SAMPLES};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Most steps a chain holds at once (running or appended ahead of time): commands faster than
 /// `T / MAX_STEPS` apart are refused beyond it. Each running step costs one jet of the bump
 /// per evaluation.
 pub const MAX_STEPS: usize = 256;
 
-/// One appended move: the flat output gains `amplitude * Phi(t - start)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One appended move: the flat output gains `amplitude * Phi((t - start) / duration)`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Step {
     /// Start `t1`, s.
     pub start: f64,
     /// Amplitude `A` of the flat output: the commanded target minus the rest value of the plan
     /// before the command, m.
     pub amplitude: f64,
+    /// Duration `T1` of the step, s: the planner's `T` for the Gevrey bump; with minimal
+    /// timing the optimizer's (0 for a command to the target the plan already rests at).
+    pub duration: f64,
+    /// The weights `a_j` of the step's transition on the chain's basis (minimal timing, `J`
+    /// values); empty for the planner's Gevrey bump `Phi = 1 - psi`.
+    pub weights: Vec<f64>,
+}
+
+impl Step {
+    /// A step of the planner's Gevrey bump (fixed timing).
+    pub fn bump(start: f64, amplitude: f64, duration: f64) -> Step {
+        Step {
+            start,
+            amplitude,
+            duration,
+            weights: Vec::new(),
+        }
+    }
+
+    /// When the step ends, s.
+    pub fn end(&self) -> f64 {
+        self.start + self.duration
+    }
 }
 
 /// The chain as plain data (what an FMU state carries).
@@ -59,6 +94,8 @@ pub struct ChainState {
     pub folded: f64,
     /// Number of folded steps.
     pub folded_count: u64,
+    /// Duration of the latest folded step, s (0 before any was folded).
+    pub folded_duration: f64,
     /// Steps not folded yet, by nondecreasing start (at most [`MAX_STEPS`]).
     pub steps: Vec<Step>,
 }
@@ -70,6 +107,7 @@ impl ChainState {
             time,
             folded: 0.0,
             folded_count: 0,
+            folded_duration: 0.0,
             steps: Vec::with_capacity(MAX_STEPS),
         }
     }
@@ -87,6 +125,9 @@ pub struct MoveStatus {
     pub count: u64,
     /// Time until the last running move ends, s (0 when none runs).
     pub remaining: f64,
+    /// Duration of the latest move started (the planner's own before any command), s: with
+    /// fixed timing `planner.T` (plus an input shaper's length) for every move.
+    pub duration: f64,
 }
 
 /// Why a command or a chain state is refused.
@@ -114,9 +155,19 @@ pub enum ChainError {
         /// The expression.
         source_text: String,
     },
-    /// The planner moves with a weighted transition (minimal timing), not the Gevrey bump.
-    #[error("commands are supported with fixed timing only (the planner uses a minimal-time transition)")]
+    /// The planner moves with a weighted transition (minimal timing) but the chain was not
+    /// given the limits its commands' moves are planned for
+    /// ([`MoveChain::with_minimal_commands`]).
+    #[error("the planner uses a minimal-time transition but the chain has no limits to plan the commands' minimal moves for")]
     MinimalTiming,
+    /// The minimal move of a command could not be planned.
+    #[error("the minimal move of the command at t = {time} s could not be planned: {error}")]
+    Minimal {
+        /// The command's time, s.
+        time: f64,
+        /// Why.
+        error: LimitError,
+    },
     /// The series does not converge for a step of the planner's shape.
     #[error("{0}")]
     SeriesDiverges(PlanError),
@@ -175,6 +226,21 @@ pub struct Checkpoint {
     folded_count: u64,
 }
 
+/// What the minimal moves of commands are planned with.
+#[derive(Debug, Clone)]
+struct MinimalCommands {
+    /// The optimizer: its derivative grid and generating functions are built on the first
+    /// command and reused. Shared by the chain's clones (an FMU state): it holds only caches,
+    /// its results do not depend on them.
+    optimizer: Arc<Mutex<TimeOptimizer>>,
+    /// The optimizer's basis (the steps' weights are on it).
+    basis: Arc<TransitionBasis>,
+    /// The limits every command's move respects, together with the moves overlapping it.
+    limits: DriveLimits,
+    /// What the limits hold for: the planner's series, or the flat output itself.
+    input: CartInput,
+}
+
 /// A planner with the steps of run-time commands (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct MoveChain {
@@ -190,6 +256,8 @@ pub struct MoveChain {
     shaper: Option<Shaper>,
     /// Peaks of `|f'|, |f''|, |f'''|` of a unit step (amplitude 1 m), once measured.
     unit_rates: OnceLock<[f64; 3]>,
+    /// With minimal timing: the optimizer and limits each command's move is planned with.
+    minimal: Option<MinimalCommands>,
     state: ChainState,
 }
 
@@ -207,8 +275,39 @@ impl MoveChain {
             series: OnceLock::new(),
             shaper: None,
             unit_rates: OnceLock::new(),
+            minimal: None,
             state,
         }
+    }
+
+    /// The chain whose commands move in minimal time within `limits` (for `input`: the
+    /// planner's series, or the flat output for rigid and shaped inputs), each step found by
+    /// `optimizer`'s [`TimeOptimizer::minimal_move`] on the chain's running motion (see the
+    /// module documentation). The planner may be a minimal move itself or any plan at rest at
+    /// a constant `yT`.
+    pub fn with_minimal_commands(
+        mut self,
+        limits: DriveLimits,
+        input: CartInput,
+        optimizer: TimeOptimizer,
+    ) -> Result<MoveChain, LimitError> {
+        limits.validate()?;
+        if !limits.any_rate() {
+            return Err(LimitError::Unbounded);
+        }
+        let basis = Arc::clone(optimizer.basis());
+        self.minimal = Some(MinimalCommands {
+            optimizer: Arc::new(Mutex::new(optimizer)),
+            basis,
+            limits,
+            input,
+        });
+        Ok(self)
+    }
+
+    /// Whether the commands move in minimal time ([`Self::with_minimal_commands`]).
+    pub fn minimal_commands(&self) -> bool {
+        self.minimal.is_some()
     }
 
     /// The chain whose cart motion is the flat output shaped by `shaper`,
@@ -231,9 +330,15 @@ impl MoveChain {
         self.shaper.as_ref().map_or(0.0, Shaper::duration)
     }
 
-    /// Duration of every move of the cart, s: the planner's `T` plus the shaper's length.
+    /// Duration of the planner's own move of the cart, s: its `T` plus the shaper's length
+    /// (with fixed timing, every move's).
     pub fn move_duration(&self) -> f64 {
         self.step_duration() + self.lag()
+    }
+
+    /// When the cart motion of `step` has ended, s: its end plus the shaper's length.
+    fn ends_by(&self, s: &Step, t: f64) -> bool {
+        t - s.start >= s.duration + self.lag()
     }
 
     /// The series test of a step of the planner's shape ([`Planner::unit_step_tail`], about
@@ -269,7 +374,7 @@ impl MoveChain {
 
     /// Whether commands are possible on this planner (and why not).
     pub fn commands_allowed(&self) -> Result<(), ChainError> {
-        if self.planner.transition().is_some() {
+        if self.minimal.is_none() && self.planner.transition().is_some() {
             return Err(ChainError::MinimalTiming);
         }
         if self.rest.is_none() {
@@ -277,10 +382,16 @@ impl MoveChain {
                 source_text: self.planner.config().yt.source().to_string(),
             });
         }
+        if self.minimal.is_some() {
+            // Each minimal move is checked by its search (the first omitted term against the
+            // limits, the move lengthened until it is small).
+            return Ok(());
+        }
         self.series.get_or_init(|| self.series_check()).clone()
     }
 
-    /// Duration of every step, s (the planner's `T`).
+    /// Duration of the planner's move and of every step with fixed timing, s (the planner's
+    /// `T`).
     pub fn step_duration(&self) -> f64 {
         self.planner.config().duration
     }
@@ -295,10 +406,14 @@ impl MoveChain {
     /// only where commands are allowed.
     pub fn restore(&mut self, state: ChainState) -> Result<(), ChainError> {
         let bad = |m: String| Err(ChainError::BadState(m));
-        if !(state.time.is_finite() && state.folded.is_finite()) {
+        if !(state.time.is_finite()
+            && state.folded.is_finite()
+            && state.folded_duration.is_finite()
+            && state.folded_duration >= 0.0)
+        {
             return bad(format!(
-                "time {} s, folded amplitude {} m",
-                state.time, state.folded
+                "time {} s, folded amplitude {} m, duration of the latest folded move {} s",
+                state.time, state.folded, state.folded_duration
             ));
         }
         if state.steps.len() > MAX_STEPS {
@@ -307,8 +422,18 @@ impl MoveChain {
         if state.folded_count > 0 || !state.steps.is_empty() {
             self.commands_allowed()?;
         }
-        if state.folded_count == 0 && state.folded != 0.0 {
-            return bad("a folded amplitude without folded steps".into());
+        if state.folded_count == 0 && (state.folded != 0.0 || state.folded_duration != 0.0) {
+            return bad("a folded amplitude or duration without folded steps".into());
+        }
+        if state.folded_count > 0 {
+            let latest = Step {
+                duration: state.folded_duration,
+                weights: Vec::new(),
+                ..Step::bump(state.time, 0.0, 0.0)
+            };
+            if self.minimal.is_none() || state.folded_duration != 0.0 {
+                self.check_duration(&latest).map_err(ChainError::BadState)?;
+            }
         }
         let mut last = f64::NEG_INFINITY;
         for s in &state.steps {
@@ -318,11 +443,72 @@ impl MoveChain {
                     s.start, s.amplitude
                 ));
             }
+            self.check_shape(s).map_err(ChainError::BadState)?;
             last = s.start;
         }
         let mut steps = Vec::with_capacity(MAX_STEPS);
         steps.extend_from_slice(&state.steps);
         self.state = ChainState { steps, ..state };
+        Ok(())
+    }
+
+    /// Whether a restored step's shape is one this chain gives its commands: the planner's
+    /// `T` (bitwise) and no weights with fixed timing; with minimal timing a finite duration in
+    /// `(0, MAX_DURATION]` (0 only for a null step of amplitude 0) and `J` finite weights that
+    /// meet the normalization `sum_j a_j Phi_j(1) = 1` to [`NORMALIZATION_TOLERANCE`]. (The
+    /// limits are not measured again: that would take [`PEAK_SAMPLES`] evaluations of the
+    /// chain per step.)
+    /// Whether a restored step's duration is one of this chain's: the planner's `T` (bitwise)
+    /// with fixed timing, finite in `(0, MAX_DURATION]` with minimal timing.
+    fn check_duration(&self, s: &Step) -> Result<(), String> {
+        let ok = match self.minimal {
+            None => s.duration.to_bits() == self.step_duration().to_bits(),
+            Some(_) => s.duration.is_finite() && s.duration > 0.0 && s.duration <= MAX_DURATION,
+        };
+        if ok {
+            return Ok(());
+        }
+        Err(format!(
+            "move at {} s: duration {} s (planner.T = {} s)",
+            s.start,
+            s.duration,
+            self.step_duration()
+        ))
+    }
+
+    fn check_shape(&self, s: &Step) -> Result<(), String> {
+        let at = format!("step at {} s", s.start);
+        let Some(m) = &self.minimal else {
+            if s.weights.is_empty() && s.duration.to_bits() == self.step_duration().to_bits() {
+                return Ok(());
+            }
+            return Err(format!(
+                "{at}: duration {} s with {} weights, fixed timing has planner.T = {} s and the                  Gevrey bump",
+                s.duration,
+                s.weights.len(),
+                self.step_duration()
+            ));
+        };
+        if s.duration == 0.0 && s.amplitude == 0.0 && s.weights.is_empty() {
+            return Ok(());
+        }
+        self.check_duration(s)?;
+        if s.weights.len() != m.basis.len() || s.weights.iter().any(|w| !w.is_finite()) {
+            return Err(format!(
+                "{at}: {} weights, the basis has {} (finite)",
+                s.weights.len(),
+                m.basis.len()
+            ));
+        }
+        let norm: f64 = s
+            .weights
+            .iter()
+            .zip(m.basis.normalization())
+            .map(|(a, p)| a * p)
+            .sum();
+        if (norm - 1.0).abs().is_nan() || (norm - 1.0).abs() > NORMALIZATION_TOLERANCE {
+            return Err(format!("{at}: normalization sum a_j Phi_j(1) = {norm}"));
+        }
         Ok(())
     }
 
@@ -346,9 +532,10 @@ impl MoveChain {
     }
 
     /// A new move at `t` (s) from the running plan to rest at `target` (m), lasting
-    /// [`Self::step_duration`]. `t` may lie ahead of the evaluations still to come (a command
-    /// known in advance: the step adds nothing before `t`); it does not fold (see
-    /// [`Self::fold`]). No allocation.
+    /// [`Self::step_duration`] (fixed timing) or the shortest within the limits (minimal
+    /// timing, [`Self::minimal_step`]). `t` may lie ahead of the evaluations still to come (a
+    /// command known in advance: the step adds nothing before `t`); it does not fold (see
+    /// [`Self::fold`]). No allocation with fixed timing.
     pub fn command(&mut self, t: f64, target: f64) -> Result<(), ChainError> {
         if !(t.is_finite() && t.abs() <= MAX_TIME) {
             return Err(ChainError::NotFinite {
@@ -379,12 +566,73 @@ impl MoveChain {
             });
         }
         let amplitude = target - self.final_target();
-        self.state.steps.push(Step {
-            start: t,
-            amplitude,
-        });
+        let step = match &self.minimal {
+            None => Step::bump(t, amplitude, self.step_duration()),
+            Some(m) => self.minimal_step(m, t, amplitude)?,
+        };
+        self.state.steps.push(step);
         self.state.time = t;
         Ok(())
+    }
+
+    /// The shortest step at `t` (s) of amplitude `A` (m) whose cart motion, added to the
+    /// chain's as it stands, respects the limits ([`TimeOptimizer::minimal_move`] with the
+    /// chain as [`Base::Motion`]); a null step (duration 0) for `A = 0`.
+    fn minimal_step(
+        &self,
+        m: &MinimalCommands,
+        t: f64,
+        amplitude: f64,
+    ) -> Result<Step, ChainError> {
+        if amplitude == 0.0 {
+            return Ok(Step::bump(t, 0.0, 0.0));
+        }
+        let gf = self.planner.generating_functions().input_coefficients();
+        let n = self.planner.config().n_terms;
+        let (coefficients, omitted) = match m.input {
+            CartInput::Series => (&gf[..=n], gf.get(n + 1).copied()),
+            CartInput::FlatOutput => (&[1.0][..], None),
+        };
+        let base = |tau: f64, out: &mut [f64; 6]| match m.input {
+            CartInput::Series => {
+                self.input_derivatives(tau, out);
+            }
+            CartInput::FlatOutput => self.flat_output_jet(tau, 5).derivatives_into(out),
+        };
+        // At rest from `t` on: the move from rest (the optimizer's symmetric program when no
+        // travel is limited, about a tenth of the work of a running base's).
+        let rest = self.rests_from(t).then(|| self.final_target());
+        let req = MoveRequest {
+            start: t,
+            amplitude,
+            coefficients,
+            omitted,
+            limits: m.limits,
+            base: match rest {
+                Some(p) => Base::Rest(p),
+                None => Base::Motion(&base),
+            },
+        };
+        let mut optimizer = m.optimizer.lock().unwrap_or_else(|e| e.into_inner());
+        let mv = optimizer
+            .minimal_move(&req)
+            .map_err(|error| ChainError::Minimal { time: t, error })?;
+        Ok(Step {
+            start: t,
+            amplitude,
+            duration: mv.shape.duration,
+            weights: mv.shape.weights,
+        })
+    }
+
+    /// Whether the flat output is the constant [`Self::final_target`] from `t` (s) on: the
+    /// planner's move has ended (or is none) and every held step has ended by `t`.
+    fn rests_from(&self, t: f64) -> bool {
+        let cfg = self.planner.config();
+        let base_ended = self.null_base || t - cfg.t0 >= cfg.duration;
+        base_ended
+            && self.rest.is_some()
+            && self.state.steps.iter().all(|s| t - s.start >= s.duration)
     }
 
     /// Where the chain stands, to undo the commands given after it ([`Self::rollback`]).
@@ -410,12 +658,11 @@ impl MoveChain {
     /// Fold the steps that have ended by `t` (s) into the constant sum; moves the clock to `t`
     /// (never back). Evaluations before the clock are no longer exact afterwards.
     pub fn fold(&mut self, t: f64) {
-        let big_t = self.move_duration();
         let ended = self
             .state
             .steps
             .iter()
-            .take_while(|s| t - s.start >= big_t)
+            .take_while(|s| self.ends_by(s, t))
             .count();
         if ended > 0 {
             let sum = self.state.steps[..ended]
@@ -423,6 +670,7 @@ impl MoveChain {
                 .fold(self.state.folded, |y, s| y + s.amplitude);
             self.state.folded = sum;
             self.state.folded_count += ended as u64;
+            self.state.folded_duration = self.state.steps[ended - 1].duration;
             self.state.steps.drain(..ended);
         }
         if t > self.state.time {
@@ -432,11 +680,7 @@ impl MoveChain {
 
     /// Whether [`Self::fold`] at `t` (s) would fold a step.
     pub fn would_fold(&self, t: f64) -> bool {
-        let big_t = self.move_duration();
-        self.state
-            .steps
-            .first()
-            .is_some_and(|s| t - s.start >= big_t)
+        self.state.steps.first().is_some_and(|s| self.ends_by(s, t))
     }
 
     /// The jet of the flat output at `t` (the planner's plus every step's).
@@ -446,17 +690,23 @@ impl MoveChain {
             return y;
         }
         y = y + self.state.folded;
-        let big_t = self.step_duration();
         let bump = self.planner.bump();
         for s in &self.state.steps {
             let tau = t - s.start;
             if tau <= 0.0 {
                 break;
             }
-            y = if tau >= big_t {
+            y = if tau >= s.duration {
                 y + s.amplitude
-            } else {
+            } else if s.weights.is_empty() {
                 y + (-bump.jet(tau, order) + 1.0) * s.amplitude
+            } else {
+                let basis = &self
+                    .minimal
+                    .as_ref()
+                    .expect("weights only with minimal timing")
+                    .basis;
+                y + transition_jet_in_time(basis, &s.weights, s.duration, tau, order) * s.amplitude
             };
         }
         y
@@ -490,13 +740,12 @@ impl MoveChain {
             return Some(y);
         }
         y += self.state.folded;
-        let big_t = self.step_duration();
         for s in &self.state.steps {
             let tau = t - s.start;
             if tau <= 0.0 {
                 break;
             }
-            if tau < big_t {
+            if tau < s.duration {
                 return None;
             }
             y += s.amplitude;
@@ -578,13 +827,8 @@ impl MoveChain {
     /// The first start or end of a flat output step after `t`, s.
     fn flat_event_after(&self, t: f64) -> f64 {
         let cfg = self.planner.config();
-        let big_t = self.step_duration();
         let base = [cfg.t0, cfg.t0 + cfg.duration];
-        let steps = self
-            .state
-            .steps
-            .iter()
-            .flat_map(|s| [s.start, s.start + big_t]);
+        let steps = self.state.steps.iter().flat_map(|s| [s.start, s.end()]);
         base.into_iter()
             .chain(steps)
             .filter(|&e| e > t)
@@ -611,12 +855,7 @@ impl MoveChain {
         } else {
             false
         };
-        let big_t = self.step_duration();
-        base && !self
-            .state
-            .steps
-            .iter()
-            .any(|s| s.start < t && t < s.start + big_t)
+        base && !self.state.steps.iter().any(|s| s.start < t && t < s.end())
     }
 
     /// The pieces of `[t, end]` between consecutive events, each with whether the flat output
@@ -724,36 +963,41 @@ impl MoveChain {
 
     /// Number of steps running at `t` (started, not ended), s.
     pub fn running(&self, t: f64) -> usize {
-        let big_t = self.move_duration();
         self.state
             .steps
             .iter()
-            .filter(|s| s.start <= t && t < s.start + big_t)
+            .filter(|s| s.start <= t && t < s.start + (s.duration + self.lag()))
             .count()
     }
 
     /// Where the moves stand at `t` (s, not before the clock).
     pub fn status(&self, t: f64) -> MoveStatus {
         let cfg = self.planner.config();
-        let big_t = self.move_duration();
+        let lag = self.lag();
         let started = self.state.steps.iter().take_while(|s| s.start <= t).count();
         let base_started = !self.null_base && t >= cfg.t0;
         let mut end = f64::NEG_INFINITY;
-        let base_end = cfg.t0 + cfg.duration + self.lag();
+        let base_end = cfg.t0 + cfg.duration + lag;
         if base_started && t < base_end {
             end = base_end;
         }
         for s in &self.state.steps[..started] {
-            if t < s.start + big_t {
-                end = end.max(s.start + big_t);
+            if t < s.start + (s.duration + lag) {
+                end = end.max(s.start + (s.duration + lag));
             }
         }
         let active = end > t;
+        let duration = match started.checked_sub(1) {
+            Some(i) => self.state.steps[i].duration + lag,
+            None if self.state.folded_count > 0 => self.state.folded_duration + lag,
+            None => self.move_duration(),
+        };
         MoveStatus {
             active,
             target: self.target_of(started),
             count: u64::from(base_started) + self.state.folded_count + started as u64,
             remaining: if active { end - t } else { 0.0 },
+            duration,
         }
     }
 }

@@ -558,6 +558,24 @@ pub fn cart_from_flat(y: &Jet, coefficients: &[f64], out: &mut [f64]) {
     }
 }
 
+/// The jet in `tau` (s) of `Phi(tau / T)` with `weights` on `basis` over the duration `T` (s),
+/// inside the move, `0 < tau < T` (0 before it and `Phi(1)` after, like [`Transition`]'s).
+/// No allocation.
+pub fn transition_jet_in_time(
+    basis: &TransitionBasis,
+    weights: &[f64],
+    duration: f64,
+    tau: f64,
+    order: usize,
+) -> Jet {
+    TransitionRef {
+        basis,
+        weights,
+        duration,
+    }
+    .phi_jet_in_time(tau, order)
+}
+
 struct TransitionRef<'a> {
     basis: &'a TransitionBasis,
     weights: &'a [f64],

@@ -192,7 +192,7 @@ fn folding_keeps_the_memory_bounded_and_the_values() {
         let target = 0.4 * (0.7 * i as f64).sin();
         c.fold(t);
         c.command(t, target).unwrap();
-        all.push(*c.state().steps.last().unwrap());
+        all.push(c.state().steps.last().unwrap().clone());
         most = most.max(c.state().steps.len());
         if i % 997 == 0 {
             for tau in [0.0, 0.1, 0.2, 0.36] {
