@@ -74,3 +74,54 @@ def test_cmd_position_outside_the_travel_is_a_warning_and_ignored(beam_md, beam_
     assert any("cmd.position" in w and "travel" in w for w in warnings), warnings
     assert count == 2
     assert abs(tip - 0.4) <= 1e-12
+
+
+MINIMAL = dict(planner__timing="minimal", limits__velocity=0.5, limits__acceleration=2.0,
+               limits__jerk=20.0)
+MINIMAL_COMMANDS = [(0.6, 0.2), (1.2, -0.1), (4.0, 0.15), (6.0, 0.05)]
+
+
+def test_minimal_commands_respect_the_limits_together_through_fmpy(beam_md, beam_dir):
+    """planner.timing = minimal: every command's move is the shortest with the running moves
+    summed; the limits hold at every 1 ms, the beam rests exactly between the moves and on the
+    last target, and cmd.position gives the schedule's route."""
+    # The schedule at the master's own clock (fmuslave adds H per step): a minimal move's
+    # duration is found to the search's tolerance (1e-4 s), so a start a few ulps away can give
+    # another duration within it and a route that differs by about 1e-9 m; at the same times
+    # the two routes are the same.
+    clock, times = 0.0, {}
+    for k in range(int(round(MINIMAL_COMMANDS[-1][0] / H)) + 1):
+        times[k] = clock
+        clock += H
+    schedule = "; ".join(f"{times[int(round(t / H))]!r}:{y}" for t, y in MINIMAL_COMMANDS)
+    stop = 9.0
+    names = ["tip.position", "ff.tipPosition", "ff.velocity", "ff.acceleration", "ff.jerk",
+             "beam.vibrationEnergy"]
+    runs = []
+    for by_input in (False, True):
+        inst = Instance(beam_md, beam_dir)
+        inst.initialize(stop=stop, **MINIMAL, **({} if by_input else {"planner__schedule": schedule}))
+        due = {int(round(t / H)): y for t, y in MINIMAL_COMMANDS}
+        rows, active = [], []
+        for k in range(int(round(stop / H)) + 1):
+            if by_input and k in due:
+                inst.set(cmd__position=due[k])
+            rows.append(inst.get_reals(names))
+            active.append(inst.get("move.active"))
+            if k < int(round(stop / H)):
+                inst.step(H)
+        assert inst.get("move.count") == 5
+        inst.free()
+        runs.append((np.array(rows), np.array(active, dtype=bool)))
+    (rows, active), (by_input, _) = runs
+    peaks = np.abs(rows[:, 2:5]).max(axis=0)
+    rest = ~active
+    rest[:100] = False
+    print(f"peaks {peaks} of (0.5, 2, 20); energy at rest <= {rows[rest, 5].max():.2e} J; "
+          f"max |tip - ff.tipPosition| {np.abs(rows[:, 0] - rows[:, 1]).max():.2e} m")
+    assert np.all(peaks <= np.array([0.5, 2.0, 20.0]) * (1 + 1e-6))
+    assert rest.sum() > 3000
+    assert rows[rest, 5].max() <= 1e-20
+    assert abs(rows[-1, 0] - 0.05) <= 1e-12
+    assert np.abs(rows[:, 0] - rows[:, 1]).max() <= 1e-10
+    assert np.abs(rows[:, :2] - by_input[:, :2]).max() <= 1e-12
