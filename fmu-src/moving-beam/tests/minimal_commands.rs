@@ -255,7 +255,8 @@ fn the_replan_at_a_command_is_bounded() {
     // `minimal_command/at_rest` has the figure; this bound allows a loaded machine).
     let at_rest = replan_step(4.0, 0.15);
     // During the planner's move: the running motion as the base of an unsymmetric program
-    // (hundreds of ms: the linear programs' iterations, see docs/PERFORMANCE.md).
+    // (about 0.1 s, mostly the linear programs' iterations: docs/PERFORMANCE.md; above the
+    // 20 ms target).
     let running = replan_step(0.6, 0.2);
     println!(
         "re-plan step at rest {:.1} ms, during a move {:.1} ms",
@@ -263,5 +264,5 @@ fn the_replan_at_a_command_is_bounded() {
         running * 1e3
     );
     assert!(at_rest <= 0.060, "{at_rest}");
-    assert!(running <= 5.0, "{running}");
+    assert!(running <= 1.0, "{running}");
 }

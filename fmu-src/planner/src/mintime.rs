@@ -88,6 +88,10 @@ pub const WEIGHT_BOUND: f64 = 1e4;
 /// of its limit is a bound on `s` instead (a program with a running base motion).
 pub const NEGLIGIBLE_REACH: f64 = 1e-3;
 
+/// Relative width to which the coarse grid's bracket is narrowed for a move on a running plan
+/// ([`Base::Motion`]; the fine grid then narrows to [`OptimizerSettings::tolerance`]).
+pub const COARSE_TOLERANCE: f64 = 1e-2;
+
 /// Settings of the minimal-time search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OptimizerSettings {
@@ -573,6 +577,7 @@ impl TimeOptimizer {
             lp_solves: 0,
             lp_iterations: 0,
             added: 0,
+            capped: matches!(req.base, Base::Motion(_)),
         };
         let lo = lower_bound(req);
         let (lo_trial, mut hi) = st.first_feasible(lo)?;
@@ -584,7 +589,16 @@ impl TimeOptimizer {
             if rounds > MAX_ROUNDS {
                 return Err(st.infeasible(hi.big_t, Some(hi)));
             }
-            (lo_t, lo_s, hi) = st.narrow(lo_t, lo_s, hi, tol)?;
+            // On a running plan the coarse grid's bracket is narrowed only to
+            // COARSE_TOLERANCE of the duration: the fine grid's points move the optimum by more
+            // than that (its programs start warm from the coarse vertex), and the coarse
+            // programs of a running base are the expensive ones (hundreds of iterations).
+            let now = if matches!(req.base, Base::Motion(_)) && st.coarse.is_some() {
+                tol.max(COARSE_TOLERANCE * hi.big_t)
+            } else {
+                tol
+            };
+            (lo_t, lo_s, hi) = st.narrow(lo_t, lo_s, hi, now)?;
             // After the coarse grid, the fine one (its other points added at once); then the
             // check between the grid points: add the violating extrema and search again.
             let added = if st.coarse.take().is_some() {
@@ -657,8 +671,8 @@ fn validate_request(req: &MoveRequest) -> Result<(), LimitError> {
 }
 
 /// Lower bound of the duration of any rest-to-rest motion over `|A|` within the rate limits
-/// (bang-bang in velocity, acceleration or jerk alone), s; a quarter of it with a running base
-/// motion, where it is only the start of the bracketing.
+/// (bang-bang in velocity, acceleration or jerk alone), s; with a running base motion only the
+/// start of the bracketing (a quarter of it for a blend).
 fn lower_bound(req: &MoveRequest) -> f64 {
     // Lower bound of any rest-to-rest motion over |A| (valid without a base motion).
     let d = req.amplitude.abs().max(1e-12);
@@ -673,9 +687,13 @@ fn lower_bound(req: &MoveRequest) -> f64 {
     if l.jerk > 0.0 {
         lo = lo.max((32.0 * d / l.jerk).cbrt());
     }
-    if !matches!(req.base, Base::Rest(_)) {
-        // Not a bound with a running motion: only the start of the bracketing.
-        lo *= 0.25;
+    match req.base {
+        Base::Rest(_) => {}
+        // Not a bound with a running motion: only the start of the bracketing. A running
+        // plan's command starts at the bound itself: its shorter trials are the programs that
+        // stall (thousands of iterations for an infeasible answer).
+        Base::Motion(_) => {}
+        Base::Blend { .. } => lo *= 0.25,
     }
     lo
 }
@@ -698,7 +716,17 @@ struct Search<'a, 'r> {
     lp_solves: usize,
     lp_iterations: usize,
     added: usize,
+    /// A move on a running plan ([`Base::Motion`], a run-time command): a program that stalls
+    /// after [`RUNNING_PLAN_ITERATIONS`] counts as infeasible, without a cold retry.
+    capped: bool,
 }
+
+/// Iteration cap of a program of a move on a running plan ([`Base::Motion`]). Its programs
+/// take a few hundred iterations from a cold start; the dual simplex's degenerate stretches
+/// (Bland's rule) can take thousands more for an answer that is usually "infeasible" (a short
+/// trial). A stalled program counts as infeasible: the move can come out longer than the
+/// optimum, never beyond a limit (the accepted duration is always a solved program's).
+pub const RUNNING_PLAN_ITERATIONS: usize = 1000;
 
 impl Search<'_, '_> {
     /// From `lo` (s), doubling the duration until a program is feasible: the last infeasible
@@ -842,7 +870,16 @@ impl Search<'_, '_> {
                     duration: hi.big_t,
                 });
             }
-            let t = hi.big_t * 1.05;
+            // The omitted term scales like T^-(2N + 2 + k): on a running plan the first step is
+            // the duration that scaling gives (with 1 % to spare), not many 5 % steps, each a
+            // search of the points between the grid's.
+            let t = match self.req.base {
+                Base::Motion(_) if tries == 1 => {
+                    let p = (2 * n_terms + 3) as f64;
+                    hi.big_t * (ratio / SERIES_LIMIT_RATIO).powf(1.0 / p).max(1.0) * 1.01
+                }
+                _ => hi.big_t * 1.05,
+            };
             hi = self.solve(t, Some(&hi.active))?;
             self.refine(&hi)?;
             hi = self.solve(t, Some(&hi.active))?;
@@ -962,7 +999,11 @@ impl Search<'_, '_> {
                 e
             },
             eq_rhs: vec![1.0],
-            max_iterations: LP_ITERATIONS,
+            max_iterations: if self.capped {
+                RUNNING_PLAN_ITERATIONS
+            } else {
+                LP_ITERATIONS
+            },
             ..Lp::default()
         };
         let travel = l.has_travel();
@@ -1061,7 +1102,10 @@ impl Search<'_, '_> {
         let mut candidates: Vec<&[Constraint]> = warm.into_iter().collect();
         candidates.extend(self.recent.iter().rev().map(|v| v.as_slice()));
         let mut res = lp.solve_warm_any(&candidates, WARM_SLACK);
-        if !candidates.is_empty() && matches!(res, Err(LpError::IterationLimit { .. })) {
+        if !self.capped
+            && !candidates.is_empty()
+            && matches!(res, Err(LpError::IterationLimit { .. }))
+        {
             // A warm start that stalls: once more from the cold start.
             if let Err(LpError::IterationLimit { iterations }) = res {
                 self.lp_iterations += iterations;
