@@ -435,7 +435,7 @@ impl Sim {
         };
         if chain.shaper().is_none() {
             // The planner's interpolated unit step, which the planned motion of the move and of
-            // every command comes from (`planner::unit_table`; about 1.3 ms for the paper's
+            // every command comes from (`planner::unit_table`; about 0.5 ms for the paper's
             // beam): built here, so that no step allocates or pays for it.
             let _ = chain.planner().unit_table();
         }

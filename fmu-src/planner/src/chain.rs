@@ -1013,12 +1013,14 @@ impl MoveChain {
     }
 
     /// [`Self::input_derivatives_and_tip`] from the unit table where it applies (see there):
-    /// `None` for a shaped input, a plain chain (the planner decides), a weighted transition,
-    /// more derivatives than the table holds, or no table.
+    /// `None` for a shaped input, a plain chain (the planner decides), minimal timing (the
+    /// planner's or the commands'), more derivatives than the table holds, no table, or a
+    /// running step that is not the planner's bump (the exact path then writes all of `out`).
     fn tabled_outputs(&self, t: f64, out: &mut [f64]) -> Option<(usize, [f64; 2])> {
         use crate::unit_table::TABLE_DERIVATIVES;
         let eligible = self.shaper.is_none()
             && !self.is_plain()
+            && self.minimal.is_none()
             && self.planner.transition().is_none()
             && out.len() <= TABLE_DERIVATIVES;
         if !eligible {
@@ -1044,9 +1046,12 @@ impl MoveChain {
             if tau <= 0.0 {
                 break;
             }
-            if tau >= big_t {
+            if tau >= s.duration {
                 resting += s.amplitude;
                 continue;
+            }
+            if !s.weights.is_empty() || s.duration != big_t {
+                return None;
             }
             let u = table.eval(tau);
             for (o, v) in out.iter_mut().zip(&u[..n]) {

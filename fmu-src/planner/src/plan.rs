@@ -568,11 +568,11 @@ impl Planner {
     ///
     /// During the move of a plan with constant `y0`, `yT` and the Gevrey bump (no weighted
     /// transition), for at most [`TABLE_DERIVATIVES`] derivatives, from the interpolated unit
-    /// step ([`Self::unit_table`], built on the first such call, about 1 ms):
-    /// `y0 R + (yT - y0) U(t - t0)`, within [`crate::unit_table::ACCURACY`] of each quantity's
-    /// maximum over the move, or the exact jets' own rounding noise where that is larger (not
-    /// bitwise the exact path's). Everywhere else, and when no
-    /// table converges, [`Self::input_derivatives_and_tip_exact`].
+    /// step ([`Self::unit_table`], built on the first such call, about 0.5 ms for the paper's
+    /// beam): `y0 R + (yT - y0) U(t - t0)`, within [`crate::unit_table::ACCURACY`] of each
+    /// quantity's maximum over the move, or the exact jets' own rounding noise where that is
+    /// larger (not bitwise the exact path's). Everywhere else, and when no table converges,
+    /// [`Self::input_derivatives_and_tip_exact`].
     pub fn input_derivatives_and_tip(&self, t: f64, out: &mut [f64]) -> (usize, [f64; 2]) {
         match self.tabled_outputs(t, out) {
             Some(r) => r,
@@ -589,8 +589,9 @@ impl Planner {
     }
 
     /// The interpolated outputs of a unit step `1 - psi` of this planner's bump
-    /// ([`crate::unit_table`]), built on the first call (about 1 ms); `None` for a planner
-    /// with a weighted transition, or when the interpolant does not converge.
+    /// ([`crate::unit_table`]), built on the first call (about 0.5 ms for the paper's beam);
+    /// `None` for a planner with a weighted transition, or when the interpolant does not
+    /// converge.
     pub fn unit_table(&self) -> Option<&UnitTable> {
         if self.transition.is_some() {
             return None;

@@ -31,23 +31,26 @@
 //!
 //! Convergence study (`cargo test --release -p planner --test unit_table -- --ignored
 //! --nocapture`: the largest error over 20,000 random times of each quantity relative to its
-//! largest magnitude over the move, against the exact jets; the worst quantity is `f^(5)`):
+//! largest magnitude over the move, against the exact jets; the worst of the 8 quantities):
 //!
 //! | case | degree 15 | degree 19 | degree 23 |
 //! |---|---|---|---|
-//! | paper beam, `N = 10`, `s = 1.5`, `T = 3` s | 16 pieces 8.5e-13, 32: 8.3e-15 | 8: 2.4e-10, 16: 6.5e-15 | 8: 9.7e-13, 16: 7.1e-15 |
-//! | uniform beam, `N = 4`, `s = 1.3`, `T = 2` s | 32: 1.7e-10, 64: 1.2e-14 | 32: 3.5e-14, 64: 1.1e-14 | 16: 2.7e-11, 32: 1.2e-14 |
-//! | tapered beam, `N = 16`, `s = 1.8`, `T = 0.7` s | 32: 2.2e-10, 64: 2.1e-14 | 32: 1.4e-12, 64: 2.2e-14 | 16: 2.0e-9, 32: 2.3e-14 |
+//! | paper beam, `N = 10`, `s = 1.5`, `T = 3` s | 16 pieces: 8.5e-13, 32: 5.8e-15 | 8: 2.4e-10, 16: 6.5e-15 | 8: 9.7e-13, 16: 7.0e-15 |
+//! | uniform beam, `N = 4`, `s = 1.3`, `T = 2` s | 32: 1.7e-10, 64: 1.1e-14 | 32: 3.6e-14, 64: 1.0e-14 | 16: 2.7e-11, 32: 1.3e-14 |
+//! | tapered beam, `N = 16`, `s = 1.8`, `T = 0.7` s | 32: 2.2e-10, 64: 1.6e-14 | 32: 1.4e-12, 64: 1.6e-14 | 16: 2.0e-9, 32: 1.7e-14 |
 //!
 //! More pieces or a higher degree do not lower the last figures (128 pieces give the same):
 //! they are the rounding noise of the exact jets themselves, which differ by as much between
 //! a time and the next `f64` (1e-14 to 3e-14 of the maximum for the second and third case,
-//! 1e-14 for the paper's). Degree 23 converges with the fewest pieces (16 for the paper's beam:
-//! 384 exact evaluations, about 1.3 ms to build, 24 KiB) at an evaluation cost of about 0.1 us;
-//! the tail test above picks 16, 32 and 64 pieces for the three cases. `tests/unit_table.rs`
-//! checks the planner's move and a chain of commands on all three at 20,000 random times: within
-//! [`ACCURACY`] for the paper's beam, within the larger of it and 4 times the measured noise of
-//! the exact path for the other two.
+//! 1e-14 for the paper's). Degree 23 converges with the fewest pieces (16 for the paper's
+//! beam, 24 KiB of coefficients) at an evaluation cost of about 0.1 us; the tail test above
+//! picks 16, 32 and 64 pieces for the three cases (64 for the third, where 32 would do, as its
+//! last coefficients are 6e-14). The node values of the second half of the pieces follow from
+//! the first half by the bump's symmetry (see [`UnitTable::with_layout`]), so the paper's table
+//! costs 192 exact evaluations, about 0.5 ms. `tests/unit_table.rs` checks the planner's move
+//! and a chain of commands on all three cases at 20,000 random times: within [`ACCURACY`] for
+//! the paper's beam, within the larger of it and 4 times the measured noise of the exact path
+//! for the other two.
 //!
 //! Outside `(0, T)` the table is not used: the planner's exact path gives the rest values there
 //! (bitwise what it always gave).
@@ -147,7 +150,10 @@ impl UnitTable {
     }
 
     /// The table with `pieces` pieces of degree `degree` (at least 1), without the convergence
-    /// test (the study of the module documentation); `None` when a value is not finite.
+    /// test (the study of the module documentation); `None` when a value is not finite. With
+    /// `psi(T - t) = 1 - psi(t)` (the bump of paper eq. 4.6-4.7) the values at the nodes of the
+    /// second half of the pieces are the first half's reflected, `U_q(T - tau) = R_q -+
+    /// U_q(tau)`, not new jets.
     pub fn with_layout(planner: &Planner, pieces: usize, degree: usize) -> Option<UnitTable> {
         if planner.max_derivative_order() + 1 < TABLE_DERIVATIVES || pieces == 0 || degree == 0 {
             return None;
@@ -162,23 +168,47 @@ impl UnitTable {
         let cosines: Vec<f64> = (0..4 * m)
             .map(|i| (PI * i as f64 / (2 * m) as f64).cos())
             .collect();
-        let mut coeffs = vec![[0.0; QUANTITIES]; pieces * m];
+        let order = planner.output_jet_order(TABLE_DERIVATIVES);
+        let one = crate::jet::Jet::constant(1.0, order);
+        let mut rest = [0.0; QUANTITIES];
+        let (_, tip) = planner.outputs_from_flat_jet(&one, &mut rest[..TABLE_DERIVATIVES]);
+        rest[TABLE_DERIVATIVES] = tip[0];
+        rest[TABLE_DERIVATIVES + 1] = tip[1];
+        // psi(T - t) = 1 - psi(t), so Phi^(k)(T - tau) = (-1)^(k+1) Phi^(k)(tau) for k >= 1 and
+        // U_q(T - tau) = R_q + sign_q U_q(tau): sign -1 for f^(n) with n even and for the tip
+        // values (sums of even derivatives), +1 for n odd. The nodes of piece `pieces - 1 - i`
+        // are those of piece `i` reflected, so the second half needs no jets.
+        let sign: [f64; QUANTITIES] = std::array::from_fn(|q| {
+            if q < TABLE_DERIVATIVES && q % 2 == 1 {
+                1.0
+            } else {
+                -1.0
+            }
+        });
+        let mut values = vec![[0.0; QUANTITIES]; pieces * m];
         let mut peak = [0.0f64; QUANTITIES];
-        let mut values = vec![[0.0; QUANTITIES]; m];
-        for (i, rows) in coeffs.chunks_exact_mut(m).enumerate() {
-            for (v, x) in values.iter_mut().zip(&nodes) {
-                let tau = (i as f64 + 0.5 * (1.0 + x)) * width;
-                *v = exact_unit(planner, tau);
+        for i in 0..pieces {
+            for (j, x) in nodes.iter().enumerate() {
+                let v = if 2 * i >= pieces {
+                    let mirror = values[(pieces - 1 - i) * m + (m - 1 - j)];
+                    std::array::from_fn(|q| rest[q] + sign[q] * mirror[q])
+                } else {
+                    exact_unit(planner, (i as f64 + 0.5 * (1.0 + x)) * width)
+                };
                 for (p, q) in peak.iter_mut().zip(v.iter()) {
                     if !q.is_finite() {
                         return None;
                     }
                     *p = p.max(q.abs());
                 }
+                values[i * m + j] = v;
             }
+        }
+        let mut coeffs = vec![[0.0; QUANTITIES]; pieces * m];
+        for (rows, piece) in coeffs.chunks_exact_mut(m).zip(values.chunks_exact(m)) {
             for (k, row) in rows.iter_mut().enumerate() {
                 let w = if k == 0 { 1.0 } else { 2.0 } / m as f64;
-                for (j, v) in values.iter().enumerate() {
+                for (j, v) in piece.iter().enumerate() {
                     let c = cosines[((2 * j + 1) * k) % (4 * m)];
                     for (r, q) in row.iter_mut().zip(v) {
                         *r += w * c * q;
@@ -186,12 +216,6 @@ impl UnitTable {
                 }
             }
         }
-        let order = planner.output_jet_order(TABLE_DERIVATIVES);
-        let one = crate::jet::Jet::constant(1.0, order);
-        let mut rest = [0.0; QUANTITIES];
-        let (_, tip) = planner.outputs_from_flat_jet(&one, &mut rest[..TABLE_DERIVATIVES]);
-        rest[TABLE_DERIVATIVES] = tip[0];
-        rest[TABLE_DERIVATIVES + 1] = tip[1];
         Some(UnitTable {
             duration,
             pieces,
