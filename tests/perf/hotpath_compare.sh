@@ -69,6 +69,8 @@ def runs(path):
         if line.startswith("## "):
             kind, _, rest = line[3:].partition(" ")
             names[kind] = rest.split()
+        elif line.startswith("# restored"):
+            continue  # a state restore within the run: its points continue the run
         elif line.startswith("# "):
             out.append((line[2:], []))
         else:
