@@ -4,6 +4,7 @@
 # alternated REF / this checkout for ROUNDS rounds (default 2) so that both see the same load.
 #
 #   bash tests/perf/mintime_compare.sh [REF]          # about 2 minutes per round on 2 cores
+#   FILTER=minimal_command bash tests/perf/mintime_compare.sh REF   # a run-time command's search
 #
 # REF's sources are built from `git archive` in WORK (default a new temporary directory; its
 # target/release is seeded from this checkout's CARGO_TARGET_DIR when it has none). Prints the
@@ -11,6 +12,7 @@
 set -euo pipefail
 ref=${1:-main}
 rounds=${ROUNDS:-2}
+filter=${FILTER:-reused_optimizer}
 root=$(git rev-parse --show-toplevel)
 cd "$root"
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$root/target}
@@ -23,8 +25,8 @@ if [ ! -d "$work/target/release" ] && [ -d "$CARGO_TARGET_DIR/release" ]; then
     cp -r --reflink=auto "$CARGO_TARGET_DIR/release" "$work/target/"
 fi
 bench() { # $1 label, $2 source root, $3 target dir
-    (cd "$2" && CARGO_TARGET_DIR=$3 cargo bench -q -p planner --bench mintime -- reused_optimizer 2>&1) |
-        awk -v side="$1" '/^minimal_move/ {name = $1}
+    (cd "$2" && CARGO_TARGET_DIR=$3 cargo bench -q -p planner --bench mintime -- "$filter" 2>&1) |
+        awk -v side="$1" '/^minimal_(move|command)/ {name = $1}
             /time:/ {for (i = 1; i <= NF; i++) if ($i == "time:") print side ": " name " median " $(i + 3) " " $(i + 4)}'
 }
 for round in $(seq "$rounds"); do

@@ -51,8 +51,9 @@ fn benches(c: &mut Criterion) {
 }
 
 /// A command's minimal move on the chain of the minimal move 0.3 -> 0 from t = 0 (about
-/// 1.28 s): at rest (t = 4 s, the symmetric program from rest) and at t = 1.2 s with the
-/// planner's move and a command's at 0.6 s running (the running motion as the base). The chain
+/// 1.28 s): at rest (t = 4 s, the symmetric program from rest), at t = 0.6 s during the
+/// planner's move, and at t = 1.2 s with the planner's move and a command's at 0.6 s running
+/// (the running motion as the base). The chain
 /// is cloned per iteration (included); its optimizer's grid is built by the first plan.
 fn commands(c: &mut Criterion, config: &PlannerConfig) {
     let limits = DriveLimits {
@@ -73,6 +74,13 @@ fn commands(c: &mut Criterion, config: &PlannerConfig) {
         b.iter(|| {
             let mut ch = chain.clone();
             ch.command(black_box(4.0), black_box(0.15)).unwrap();
+            ch
+        })
+    });
+    group.bench_function("one_move_running", |b| {
+        b.iter(|| {
+            let mut ch = chain.clone();
+            ch.command(black_box(0.6), black_box(0.2)).unwrap();
             ch
         })
     });
