@@ -197,21 +197,23 @@ pub fn taken(chain: &MoveChain) -> u64 {
 /// ([`MoveChain::command_exceeds`]: the new move together with the moves still running at its
 /// start, over `[t1, t1 + planner.T]`), naming the limit's parameter. The commands are not
 /// changed (fixed timing: each move lasts `planner.T`). Nothing is evaluated without limits
-/// or without new commands.
+/// or without new commands. Whether a limit was exceeded (`limits.exceeded` from then on).
 pub fn warn_combined_limits(
     chain: &MoveChain,
     limits: &DriveLimits,
     before: u64,
     notes: &mut Notes,
-) {
+) -> bool {
     let new = taken(chain).saturating_sub(before) as usize;
     if new == 0 || !(limits.any_rate() || limits.has_travel()) || chain.minimal_commands() {
         // Minimal moves respect the limits with the moves running with them by construction.
-        return;
+        return false;
     }
+    let mut exceeded = false;
     let steps = &chain.state().steps;
     for s in &steps[steps.len().saturating_sub(new)..] {
         for e in chain.command_exceeds(s.start, limits) {
+            exceeded = true;
             notes.warn(format!(
                 "{} exceeded by the planned motion of the command at t = {} s (to {} m) with \
                  the moves running then (planner.timing = fixed, each move lasts planner.T = \
@@ -223,6 +225,7 @@ pub fn warn_combined_limits(
             ));
         }
     }
+    exceeded
 }
 
 #[cfg(test)]

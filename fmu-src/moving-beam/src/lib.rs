@@ -186,12 +186,12 @@ impl Model for MovingBeam {
         experiment: &Experiment,
         notes: &mut Notes,
     ) -> Result<(), ModelError> {
-        let sim = Sim::build(&self.params, experiment, None)?;
+        let mut sim = Sim::build(&self.params, experiment, None)?;
         for w in sim.limit_warnings() {
             notes.warn(w);
         }
         commands::prepare_limit_checks(&sim.chain, sim.limits());
-        commands::warn_combined_limits(&sim.chain, sim.limits(), 0, notes);
+        sim.commands_exceeded = commands::warn_combined_limits(&sim.chain, sim.limits(), 0, notes);
         if let Some(x) = self.command {
             if let Some(reason) = sim.command_refusal(x) {
                 notes.warn(format!(
@@ -214,7 +214,8 @@ impl Model for MovingBeam {
         sim.settle_before_step(t, h, command);
         sim.commands_at(t, command, notes);
         sim.step(t, h, &self.cart, notes)?;
-        commands::warn_combined_limits(&sim.chain, sim.limits(), taken, notes);
+        sim.commands_exceeded |=
+            commands::warn_combined_limits(&sim.chain, sim.limits(), taken, notes);
         if !sim.drives_cart() {
             self.cart.advance(h);
         }
@@ -287,7 +288,8 @@ impl Model for MovingBeam {
             .ok_or_else(|| ModelError::NotProvided("events before initialization".into()))?;
         let taken = commands::taken(&sim.chain);
         sim.commands_at(t, command, notes);
-        commands::warn_combined_limits(&sim.chain, sim.limits(), taken, notes);
+        sim.commands_exceeded |=
+            commands::warn_combined_limits(&sim.chain, sim.limits(), taken, notes);
         sim.set_time(t)?;
         Ok(EventUpdate {
             next_event_time: sim.next_event_after(t),
@@ -322,6 +324,7 @@ impl Model for MovingBeam {
                 w.u64(s.weights.len() as u64);
                 w.f64s(&s.weights);
             }
+            w.bool(sim.commands_exceeded);
         }
     }
 
@@ -356,6 +359,7 @@ impl Model for MovingBeam {
             eta_dot: eta_dot?,
         };
         let (chain, next_entry) = read_commands(r)?;
+        sim.commands_exceeded = r.bool("limits exceeded by a command")?;
         sim.restore(state, time, chain, next_entry)?;
         self.sim = Some(sim);
         Ok(())

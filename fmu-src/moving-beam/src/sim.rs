@@ -84,6 +84,9 @@ pub struct Sim {
     limits: DriveLimits,
     /// Peaks against the limits (`None`: fixed timing, no limit set).
     pub report: Option<LimitReport>,
+    /// A command's move exceeded a limit together with the moves running with it (fixed
+    /// timing; warned about when it was given).
+    pub commands_exceeded: bool,
     /// The minimal move as plain data (`planner.timing = minimal`), for the FMU state.
     pub minimal_move: Option<Move>,
     /// The modal plant.
@@ -461,6 +464,7 @@ impl Sim {
             next_entry: 0,
             limits: plan.limits,
             report: plan.report,
+            commands_exceeded: false,
             minimal_move: plan.minimal_move,
             plant,
             stepper,
@@ -888,9 +892,10 @@ impl Sim {
         }
     }
 
-    /// Whether the fixed-duration move exceeds a limit (`limits.exceeded`).
+    /// Whether the fixed-duration move, or a command's move together with the moves running
+    /// with it, exceeds a limit (`limits.exceeded`).
     pub fn motion_limits_exceeded(&self) -> bool {
-        motion::limits_exceeded(self.report.as_ref())
+        motion::limits_exceeded(self.report.as_ref()) || self.commands_exceeded
     }
 
     /// One warning per limit the fixed-duration move exceeds, naming its parameter.

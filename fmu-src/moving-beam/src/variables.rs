@@ -378,7 +378,7 @@ fmu_core::variable_table! {
             => Access::real(|m: &MovingBeam| m.computed(|s, _| s.move_status().target)),
         output("move.remaining", 145, "Time until the last running move ends (0 at rest)", Some("s"), NONE)
             => Access::real(|m: &MovingBeam| m.computed(|s, _| s.move_status().remaining)),
-        boolean_output("limits.exceeded", 141, "The planned cart motion of the fixed-duration move exceeds a limits.* (a warning at initialization names each)")
+        boolean_output("limits.exceeded", 141, "The planned cart motion exceeds a limits.* (planner.timing = fixed): the planner.* move's (a warning at initialization names each), or from a command on, that command's move with the moves running then (a warning when it starts)")
             => Access::boolean(|m: &MovingBeam| Ok(m.sim.as_ref().is_some_and(|s| s.motion_limits_exceeded()))),
         boolean_output("move.active", 142, "A move is running (the planner.* move, or a command's)")
             => Access::boolean(|m: &MovingBeam| Ok(m.sim.as_ref().is_some_and(|s| s.move_status().active))),

@@ -1,7 +1,7 @@
 //! The drive limits across overlapping fixed-timing moves: a command whose move, together with
 //! the moves still running at its start, takes the planned cart motion beyond a `limits.*` is
-//! a warning naming the limit's parameter (the move runs as commanded), by `planner.schedule`
-//! and by `cmd.position` alike.
+//! a warning naming the limit's parameter (the move runs as commanded) and `limits.exceeded`
+//! from then on, by `planner.schedule` and by `cmd.position` alike.
 //!
 //! The limit of the test lies between the peak acceleration of each move alone and that of
 //! the two overlapping, all three measured on the FMU's `ff.acceleration` sampled every 1 ms
@@ -57,6 +57,11 @@ fn run(
         if m.do_step(t, H).unwrap() == Status::Warning {
             warned.push(t);
         }
+        // limits.exceeded turns true with the first warning and stays so.
+        let mut exceeded = [false];
+        m.get_boolean(&[vr::<MovingBeam>("limits.exceeded")], &mut exceeded)
+            .unwrap();
+        assert_eq!(exceeded[0], !warned.is_empty(), "limits.exceeded at {t}");
         peak = peak.max(get_real::<MovingBeam>(&m, "ff.acceleration").unwrap().abs());
     }
     let mut count = [0];

@@ -196,9 +196,9 @@ fn forged_dynamic_states_are_refused() {
     // jerk, snap (16 bytes), cmd.position and its last seen value (2 x flag + f64: C bytes),
     // minimal move flag (1), mode count (8), eta, eta_dot, then the command chain (next
     // schedule entry, clock, folded sum, duration of the latest folded move, folded count, move
-    // count: CHAIN bytes with no move).
+    // count, then whether a command exceeded a limit: CHAIN bytes with no move).
     const C: usize = 18;
-    const CHAIN: usize = 48;
+    const CHAIN: usize = 49;
     assert_eq!(model[16 + C], 0, "no minimal move with the fixed timing");
     let modes = u64::from_le_bytes(model[17 + C..25 + C].try_into().unwrap()) as usize;
     assert_eq!(model.len(), 25 + C + 16 * modes + CHAIN);
@@ -219,7 +219,8 @@ fn forged_dynamic_states_are_refused() {
         (eta + 8 * modes, 8, f64b(f64::NEG_INFINITY), "eta_dot"),
         (eta, 8, f64b(1e300), "the state gives"),
         (model.len(), 0, vec![0], "trailing"),
-        (model.len() - 1, 1, vec![], "command moves"),
+        (model.len() - 1, 1, vec![], "limits exceeded by a command"),
+        (model.len() - 9, 9, vec![], "command moves"),
     ];
     for (at, len, new, needle) in cases {
         refused(&m, &edit_model(&bytes, at, len, &new), needle, needle);
@@ -308,14 +309,12 @@ fn forged_command_moves_are_refused() {
     m.deserialize(&bytes).unwrap();
     let (body, r) = model_part(&bytes);
     let model = &body[r];
-    // The last held move: start, amplitude, duration, weight count, weights.
-    let n = u64::from_le_bytes(
-        model[model.len() - 8 * 25..model.len() - 8 * 24]
-            .try_into()
-            .unwrap(),
-    );
+    // The last held move: start, amplitude, duration, weight count, weights; then one byte,
+    // whether a command exceeded a limit.
+    let end = model.len() - 1;
+    let n = u64::from_le_bytes(model[end - 8 * 25..end - 8 * 24].try_into().unwrap());
     assert_eq!(n, 24, "the last move has the basis' 24 weights");
-    let last = model.len() - 8 * 28;
+    let last = end - 8 * 28;
     let weight = |j: usize| {
         let at = last + 32 + 8 * j;
         f64::from_le_bytes(model[at..at + 8].try_into().unwrap())
@@ -329,7 +328,8 @@ fn forged_command_moves_are_refused() {
             u64::MAX.to_le_bytes().to_vec(),
             "command move weights",
         ),
-        (last + 24, 8, 23u64.to_le_bytes().to_vec(), "weights"),
+        // One weight fewer: the count and the first weight become the count 23.
+        (last + 24, 16, 23u64.to_le_bytes().to_vec(), "weights"),
         (last + 32, 8, f64b(f64::NAN), "command move weight"),
         (last + 32, 8, f64b(1e300), "normalization"),
         (last + 32, 8, f64b(2.0 * weight(0) + 1.0), "normalization"),
@@ -342,8 +342,12 @@ fn forged_command_moves_are_refused() {
     let (m, bytes) = saved(&fixed, Some(5.0), 1500);
     let (body, r) = model_part(&bytes);
     let model = &body[r];
-    let last = model.len() - 32;
-    assert_eq!(&model[last + 24..], &0u64.to_le_bytes(), "no weights");
+    let last = model.len() - 33;
+    assert_eq!(
+        &model[last + 24..last + 32],
+        &0u64.to_le_bytes(),
+        "no weights"
+    );
     let one_weight = [1u64.to_le_bytes().to_vec(), f64b(1.0)].concat();
     for (at, len, new, needle) in [
         (last + 16, 8, f64b(2.5), "duration"),

@@ -40,7 +40,7 @@ pub const LAST_SUCCESSFUL_TIME: c_int = 2;
 pub const TERMINATED: c_int = 3;
 
 /// Format version of the layer's serialized-state envelope.
-pub const ENVELOPE_VERSION: u32 = 2;
+pub const ENVELOPE_VERSION: u32 = 3;
 
 /// The body of a serialized state (the envelope's layout: magic, version u32, GUID length u32,
 /// GUID, body length u64, body, SHA-256 of everything before it).
