@@ -1,0 +1,150 @@
+//! Run-time commands with minimal timing (`MoveChain::with_minimal_commands`): each command's
+//! step is the shortest whose planned cart motion, summed with the chain's running motion,
+//! respects the drive limits. Checked independently of the search: the summed motion sampled
+//! every 0.1 ms, continuity at each command, exact rest after the moves, and a chain state
+//! carried to a fresh chain continuing bitwise (a forged one refused).
+
+use planner::{
+    plan_with_limits, CartInput, ChainError, DriveLimits, MoveChain, OptimizerSettings,
+    PlannerConfig, TimeOptimizer, Timing,
+};
+
+const LIMITS: DriveLimits = DriveLimits {
+    velocity: 0.5,
+    acceleration: 2.0,
+    jerk: 20.0,
+    position_min: f64::NEG_INFINITY,
+    position_max: f64::INFINITY,
+};
+/// Two commands during running moves, one at rest.
+const COMMANDS: [(f64, f64); 3] = [(0.6, 0.2), (1.2, -0.1), (4.0, 0.15)];
+
+/// The paper's move 0.3 -> 0 from t = 0 in minimal time, with minimal commands on top.
+fn chain() -> MoveChain {
+    let config = PlannerConfig::paper_example1();
+    let mut opt = TimeOptimizer::new(&OptimizerSettings::default()).unwrap();
+    let plan = plan_with_limits(&config, &LIMITS, Timing::Minimal, &mut opt).unwrap();
+    MoveChain::new(plan.planner)
+        .with_minimal_commands(LIMITS, CartInput::Series, opt)
+        .unwrap()
+}
+
+fn rates(c: &MoveChain, t: f64) -> [f64; 6] {
+    let mut d = [0.0; 6];
+    c.input_derivatives(t, &mut d);
+    d
+}
+
+#[test]
+fn minimal_commands_keep_the_summed_motion_within_the_limits() {
+    let mut c = chain();
+    for (t, y) in COMMANDS {
+        c.command(t, y).unwrap();
+    }
+    let steps = &c.state().steps;
+    assert_eq!(steps.len(), 3);
+    for s in steps {
+        println!(
+            "step at {} s: {} m over {:.6} s",
+            s.start, s.amplitude, s.duration
+        );
+        assert!(s.duration > 0.5 && s.duration < 3.0 && s.weights.len() == 24);
+    }
+    let end = steps.iter().map(|s| s.end()).fold(0.0, f64::max);
+    // Every 0.1 ms over the whole run: each rate within its limit (the search meets them to
+    // 1e-9 relative between its grid points).
+    let mut peak = [0.0f64; 3];
+    let n = (end / 1e-4).ceil() as usize;
+    for i in 0..=n {
+        let d = rates(&c, i as f64 * 1e-4);
+        for k in 0..3 {
+            peak[k] = peak[k].max(d[k + 1].abs());
+        }
+    }
+    println!("peaks {peak:?}");
+    for (k, l) in [LIMITS.velocity, LIMITS.acceleration, LIMITS.jerk]
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            peak[k] <= l * (1.0 + 1e-9),
+            "rate {}: {} > {l}",
+            k + 1,
+            peak[k]
+        );
+    }
+    assert!(
+        peak[1] >= 0.99 * LIMITS.acceleration,
+        "time-optimal: {peak:?}"
+    );
+    // Continuous at each command: the step adds nothing at its start (every derivative of
+    // Phi vanishes there), so f .. f^(5) just after equal those just before to rounding.
+    for (t, _) in COMMANDS {
+        let (a, b) = (rates(&c, t - 1e-9), rates(&c, t + 1e-9));
+        for k in 0..4 {
+            let bound = [1.0, LIMITS.velocity, LIMITS.acceleration, LIMITS.jerk][k];
+            assert!(
+                (a[k] - b[k]).abs() <= 1e-7 * bound,
+                "f^({k}) at {t}: {} vs {}",
+                a[k],
+                b[k]
+            );
+        }
+    }
+    // At rest after the last move: exactly the target, every derivative exactly 0.
+    let d = rates(&c, end + 1e-6);
+    assert!((d[0] - 0.15).abs() <= 1e-15, "{}", d[0]);
+    assert!(d[1..].iter().all(|v| *v == 0.0), "{d:?}");
+}
+
+#[test]
+fn a_carried_chain_state_continues_bitwise_and_a_forged_one_is_refused() {
+    let mut a = chain();
+    for (t, y) in &COMMANDS[..2] {
+        a.command(*t, *y).unwrap();
+    }
+    let mut b = chain();
+    b.restore(a.state().clone()).unwrap();
+    for i in 0..3000 {
+        let t = 1.2 + i as f64 * 1e-3;
+        assert_eq!(
+            rates(&a, t).map(f64::to_bits),
+            rates(&b, t).map(f64::to_bits),
+            "{t}"
+        );
+    }
+    // The same next command plans the same step on both.
+    a.command(4.0, 0.15).unwrap();
+    b.command(4.0, 0.15).unwrap();
+    assert_eq!(a.state(), b.state());
+    // Forged: weights not normalized, a weight missing, a negative duration.
+    let good = a.state().clone();
+    for (what, edit) in [
+        (
+            "normalization",
+            Box::new(|s: &mut planner::ChainState| s.steps[0].weights[0] += 1.0)
+                as Box<dyn Fn(&mut planner::ChainState)>,
+        ),
+        (
+            "weights",
+            Box::new(|s: &mut planner::ChainState| {
+                s.steps[1].weights.pop();
+            }),
+        ),
+        (
+            "duration",
+            Box::new(|s: &mut planner::ChainState| s.steps[2].duration = -1.0),
+        ),
+    ] {
+        let mut forged = good.clone();
+        edit(&mut forged);
+        match b.restore(forged) {
+            Err(ChainError::BadState(m)) => assert!(m.contains(what), "{what}: {m}"),
+            other => panic!("{what}: {other:?}"),
+        }
+    }
+    // A fixed-timing chain refuses minimal steps.
+    let fixed = MoveChain::new(planner::Planner::new(&PlannerConfig::paper_example1()).unwrap());
+    let mut fixed = fixed;
+    assert!(matches!(fixed.restore(good), Err(ChainError::BadState(_))));
+}
