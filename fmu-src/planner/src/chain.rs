@@ -533,9 +533,9 @@ impl MoveChain {
 
     /// A new move at `t` (s) from the running plan to rest at `target` (m), lasting
     /// [`Self::step_duration`] (fixed timing) or the shortest within the limits (minimal
-    /// timing, [`Self::minimal_step`]). `t` may lie ahead of the evaluations still to come (a
-    /// command known in advance: the step adds nothing before `t`); it does not fold (see
-    /// [`Self::fold`]). No allocation with fixed timing.
+    /// timing: [`TimeOptimizer::minimal_move`] on the chain as it stands). `t` may lie ahead
+    /// of the evaluations still to come (a command known in advance: the step adds nothing
+    /// before `t`); it does not fold (see [`Self::fold`]). No allocation with fixed timing.
     pub fn command(&mut self, t: f64, target: f64) -> Result<(), ChainError> {
         if !(t.is_finite() && t.abs() <= MAX_TIME) {
             return Err(ChainError::NotFinite {
