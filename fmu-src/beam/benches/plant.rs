@@ -1,5 +1,5 @@
-//! Criterion benchmarks of issue 3: building the default model, one exact step
-//! with 30 modes, and a 3 s planner-like run at 1 ms steps.
+//! Criterion benchmarks: building the default model, one exact step
+//! with 30 modes, and a 3 s planner-like run at 1 ms steps; the residual norms.
 // criterion_main! writes an undocumented `main`.
 #![allow(missing_docs)]
 
@@ -140,5 +140,32 @@ fn example1(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, build, step, run, example1);
+/// The two residual norms of a state with every mode excited, the factored form against the
+/// quadrature, for the default `fem` model (44 points) and the paper's `fd` grid (301 points).
+fn norms(c: &mut Criterion) {
+    for (name, discretization) in [
+        ("fem", PlantConfig::default().discretization),
+        ("fd 1/600", Discretization::PAPER_FD),
+    ] {
+        let cfg = PlantConfig {
+            discretization,
+            ..PlantConfig::default()
+        };
+        let p = Plant::build(&paper(), &cfg).unwrap();
+        let mut s = p.rest_state(0.0);
+        for n in 0..p.modes() {
+            s.eta[n] = 1e-3 / (n + 1) as f64;
+            s.eta_dot[n] = -2e-3 / (n + 1) as f64;
+        }
+        let cart = Cart::from([0.1, 0.2, 0.3, 0.4, 0.5]);
+        c.bench_function(&format!("norms {name}, 16 modes"), |b| {
+            b.iter(|| p.norms(black_box(&s), black_box(&cart)))
+        });
+        c.bench_function(&format!("norms_quadrature {name}, 16 modes"), |b| {
+            b.iter(|| p.norms_quadrature(black_box(&s), black_box(&cart)))
+        });
+    }
+}
+
+criterion_group!(benches, build, step, run, example1, norms);
 criterion_main!(benches);

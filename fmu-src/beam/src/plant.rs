@@ -28,8 +28,173 @@ impl Basis {
     }
 }
 
-/// Quadrature points [`Plant::norms`] takes at once.
+/// Quadrature points [`Plant::norms_quadrature`] takes at once.
 const NORM_BLOCK: usize = 4;
+
+/// Rows of the triangular factors [`Plant::norms`] takes at once.
+const FACTOR_BLOCK: usize = 8;
+
+/// `2^-960`: a square sum below it is summed again with the state scaled by
+/// [`SQUARES_RESCALE`].
+const SQUARES_TINY: f64 = 1.0 / SQUARES_HUGE;
+/// `2^960`: a square sum above it is summed again with the state scaled by
+/// `1 / SQUARES_RESCALE`.
+const SQUARES_HUGE: f64 = f64::from_bits((1023 + 960) << 52);
+/// `2^600`.
+const SQUARES_RESCALE: f64 = f64::from_bits((1023 + 600) << 52);
+
+/// The two residual norms as quadratic forms with their triangular factors.
+///
+/// By the discretization's quadrature (points `x_q`, weights `c_q > 0`),
+/// `||w||_H2^2 = sum_q c_q (w^2 + w_x^2 + w_xx^2)(x_q)` with
+/// `w = f + sum_n phi_n eta_n - d f''` is `|A z|^2` for `z = (f'', f, eta_1 .. eta_N)` and the
+/// matrix `A` of the `3 nq` rows `sqrt(c_q) (-d, 1, phi_n)`, `sqrt(c_q) (-d', 0, phi_n')`,
+/// `sqrt(c_q) (-d'', 0, phi_n'')` at `x_q`; `||w_t||_L2^2 = |B z_t|^2` with
+/// `z_t = (f''', f', eta_1' .. eta_N')` and the rows `sqrt(c_q) (-d, 1, phi_n)` (the static
+/// correction `d` is 0 when disabled). A Householder QR `A = Q R` gives `R` (upper triangular,
+/// `N + 2` square) with `R^T R = A^T A`, the Gram matrix, without forming it: Householder QR
+/// is backward stable column by column (the `R` computed is exact for an `A + dA` with
+/// `|dA_j| <= c eps |A_j|`), so the rounding does not depend on the scales of the columns and
+/// the Gram matrix's squared condition never enters. A semidefinite Gram matrix (a zero
+/// column: no static correction, `d = 0`) only gives a zero column of `R`; `R` is never
+/// inverted. Then `|R z|^2` is a sum of squares (no cancellation in it) in
+/// `(N + 2) (N + 3) / 2` multiply-adds per norm instead of `2 nq N`, whatever the number of
+/// quadrature points.
+#[derive(Debug, Clone)]
+struct NormFactors {
+    /// `N + 2`.
+    dim: usize,
+    /// Both factors, `R_A` of `||w||_H2^2` (`z = (f'', f, eta)`) in lanes `0 .. 8` and `R_B`
+    /// of `||w_t||_L2^2` (`z_t = (f''', f', eta')`) in lanes `8 .. 16`: block `b` of
+    /// [`FACTOR_BLOCK`] rows, its columns `j = b FACTOR_BLOCK .. dim` in order,
+    /// `R[b FACTOR_BLOCK + i, j]` in lane `i` (0 below the diagonal and past the last row),
+    /// the layout [`NormFactors::squares`] reads in order.
+    cols: Vec<Lanes>,
+}
+
+/// Lanes of one column of a block: [`FACTOR_BLOCK`] rows of each factor (two cache lines).
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+struct Lanes([f64; 2 * FACTOR_BLOCK]);
+
+/// The `dim x dim` upper-triangular factor `R` of the QR decomposition of `a`,
+/// `R^T R = a^T a` (zero rows past `a.nrows()` when `a` has fewer rows than columns).
+fn triangular_factor(a: DMatrix<f64>) -> DMatrix<f64> {
+    let dim = a.ncols();
+    let r = a.qr().r();
+    let mut out = DMatrix::zeros(dim, dim);
+    out.rows_mut(0, r.nrows()).copy_from(&r);
+    out
+}
+
+/// `y[i] += c[i] z` for the lanes `0 .. L` of each factor (`z[0]` for the first, `z[1]` for
+/// the second).
+#[inline(always)]
+fn axpy<const L: usize>(y: &mut [f64; 2 * FACTOR_BLOCK], c: &Lanes, z: [f64; 2]) {
+    for i in 0..L {
+        y[i] += c.0[i] * z[0];
+    }
+    for i in FACTOR_BLOCK..FACTOR_BLOCK + L {
+        y[i] += c.0[i] * z[1];
+    }
+}
+
+impl NormFactors {
+    /// From the modes at the quadrature points, `values[k]` (`nq x modes`, derivative
+    /// `k = 0, 1, 2`), the static-correction shape there, `d[q] = [d, d', d'']`, and the
+    /// quadrature weights (m).
+    fn new(values: [&DMatrix<f64>; 3], d: &[[f64; 3]], weight: &[f64]) -> Self {
+        let (nq, modes) = values[0].shape();
+        let dim = modes + 2;
+        let mut a = DMatrix::zeros(3 * nq, dim);
+        let mut b = DMatrix::zeros(nq, dim);
+        for q in 0..nq {
+            debug_assert!(weight[q] > 0.0, "Gauss and trapezoid weights are positive");
+            let s = weight[q].sqrt();
+            for (k, v) in values.iter().enumerate() {
+                a[(3 * q + k, 0)] = -s * d[q][k];
+                for n in 0..modes {
+                    a[(3 * q + k, 2 + n)] = s * v[(q, n)];
+                }
+            }
+            a[(3 * q, 1)] = s;
+            b[(q, 0)] = -s * d[q][0];
+            b[(q, 1)] = s;
+            for n in 0..modes {
+                b[(q, 2 + n)] = s * values[0][(q, n)];
+            }
+        }
+        let factors = [triangular_factor(a), triangular_factor(b)];
+        let mut cols = Vec::new();
+        for start in (0..dim).step_by(FACTOR_BLOCK) {
+            for j in start..dim {
+                let mut c = Lanes([0.0; 2 * FACTOR_BLOCK]);
+                for (i, row) in (start..dim.min(start + FACTOR_BLOCK)).enumerate() {
+                    c.0[i] = factors[0][(row, j)];
+                    c.0[FACTOR_BLOCK + i] = factors[1][(row, j)];
+                }
+                cols.push(c);
+            }
+        }
+        NormFactors { dim, cols }
+    }
+
+    /// `(|R_A z|^2, |R_B z_t|^2)` with `z = scale[0] (head[0], eta)`,
+    /// `z_t = scale[1] (head[1], eta_dot)`. The rows are taken [`FACTOR_BLOCK`] at a time, both
+    /// factors side by side (independent chains), so each block's row sums vectorize; the
+    /// triangle at a full block's diagonal takes only the lanes at or above the diagonal (in
+    /// pairs); the squares go into one sum per lane, added at the end.
+    fn squares(
+        &self,
+        head: [[f64; 2]; 2],
+        eta: &[f64],
+        eta_dot: &[f64],
+        scale: [f64; 2],
+    ) -> (f64, f64) {
+        let dim = self.dim;
+        let z = |j: usize| {
+            let (a, b) = if j < 2 {
+                (head[0][j], head[1][j])
+            } else {
+                (eta[j - 2], eta_dot[j - 2])
+            };
+            [scale[0] * a, scale[1] * b]
+        };
+        let mut squares = [0.0; 2 * FACTOR_BLOCK];
+        let mut rest = &self.cols[..];
+        for start in (0..dim).step_by(FACTOR_BLOCK) {
+            let (cols, next) = rest.split_at(dim - start);
+            rest = next;
+            let mut y = [0.0; 2 * FACTOR_BLOCK];
+            if let Some((c, full)) = cols.split_first_chunk::<FACTOR_BLOCK>() {
+                // A full block: its triangle, then the columns start + 8 .. dim, all modal.
+                axpy::<2>(&mut y, &c[0], z(start));
+                axpy::<2>(&mut y, &c[1], z(start + 1));
+                axpy::<4>(&mut y, &c[2], z(start + 2));
+                axpy::<4>(&mut y, &c[3], z(start + 3));
+                axpy::<6>(&mut y, &c[4], z(start + 4));
+                axpy::<6>(&mut y, &c[5], z(start + 5));
+                axpy::<8>(&mut y, &c[6], z(start + 6));
+                axpy::<8>(&mut y, &c[7], z(start + 7));
+                let m = start + FACTOR_BLOCK - 2;
+                for (c, (&a, &b)) in full.iter().zip(eta[m..].iter().zip(&eta_dot[m..])) {
+                    axpy::<FACTOR_BLOCK>(&mut y, c, [scale[0] * a, scale[1] * b]);
+                }
+            } else {
+                // The last block, fewer than FACTOR_BLOCK rows: every lane.
+                for (j, c) in (start..dim).zip(cols) {
+                    axpy::<FACTOR_BLOCK>(&mut y, c, z(j));
+                }
+            }
+            for i in 0..2 * FACTOR_BLOCK {
+                squares[i] += y[i] * y[i];
+            }
+        }
+        let sum = |s: &[f64]| ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+        let (a, b) = squares.split_at(FACTOR_BLOCK);
+        (sum(a), sum(b))
+    }
+}
 
 /// Residual norms of the deflection over `(0, L)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,9 +235,10 @@ pub struct Plant {
     q_phi: DMatrix<f64>,
     /// `[phi_n, phi_n', phi_n'']` at the quadrature points of block `b` of [`NORM_BLOCK`]
     /// points (0 past the last point), for mode `n` at `b * modes + n`: the layout
-    /// [`Plant::norms`] reads in order.
+    /// [`Plant::norms_quadrature`] reads in order.
     norm_blocks: Vec<[[f64; NORM_BLOCK]; 3]>,
     q_d: Vec<[f64; 3]>,
+    norm_factors: NormFactors,
     tip: Sensor,
 }
 
@@ -194,7 +360,8 @@ impl Plant {
         let dv = &disc.quad_value * &static_dof;
         let dx = &disc.quad_dx * &static_dof;
         let dxx = &disc.quad_dxx * &static_dof;
-        let q_d = (0..dv.len()).map(|q| [dv[q], dx[q], dxx[q]]).collect();
+        let q_d: Vec<[f64; 3]> = (0..dv.len()).map(|q| [dv[q], dx[q], dxx[q]]).collect();
+        let norm_factors = NormFactors::new([&q_phi, &q_phi_x, &q_phi_xx], &q_d, &disc.quad_weight);
         let tip = Sensor::new(0.0, basis.weights(0.0), &shapes, &static_dof);
         let (total_mass, first_moment) = mass_moments(&disc, l, m);
         // EI w_xx(L) = J w_xtt(0) - m L w_tt(0) - int (L - s) rho w_tt ds (moment balance).
@@ -235,6 +402,7 @@ impl Plant {
             q_phi,
             norm_blocks,
             q_d,
+            norm_factors,
             tip,
         })
     }
@@ -252,6 +420,12 @@ impl Plant {
     /// Degrees of freedom of the discretization.
     pub fn dofs(&self) -> usize {
         self.ndof
+    }
+
+    /// Points of the discretization's quadrature on `[0, L]` (the residual norms, the
+    /// projections and the clamp moment use it).
+    pub fn quadrature_points(&self) -> usize {
+        self.quad_x.len()
     }
 
     /// Finite-frequency modes the discretization has (at most [`Self::dofs`]).
@@ -371,13 +545,62 @@ impl Plant {
 
     /// `||w||_H2` and `||w_t||_L2` over `(0, L)` of the full deflection `w = f + r`,
     /// by the discretization's own quadrature (Gauss per element for `fem`,
-    /// trapezoid with difference quotients for `fd`).
+    /// trapezoid with difference quotients for `fd`), evaluated as `|R z|` with the
+    /// triangular factors of the quadrature's Gram matrices (`NormFactors`): about
+    /// `(N + 2)^2` multiply-adds for `N` modes, whatever the number of quadrature points.
+    ///
+    /// The same quadratic forms as [`Self::norms_quadrature`], rounded elsewhere: each differs
+    /// from the exact value of the quadrature by a relative `O(eps kappa)` with
+    /// `kappa = sum_j |z_j| |A_j| / |A z|` (the sizes of the field's parts over the field's
+    /// size: 1 to a few when nothing cancels, large when modes or the cart's terms cancel over
+    /// the beam), so the two agree to that order; `tests/norms.rs` of this crate measures it.
+    ///
+    /// A square sum below `2^-960` (norms below about `1e-144`, where the squares of its
+    /// terms lose bits as subnormals or vanish: the velocity norm at the end of a move that
+    /// ends exactly at rest; 0 included, so a state exactly 0 costs a second sum) or above
+    /// `2^960` (or infinite: overflow) is summed again with its state scaled by `2^600` or
+    /// `2^-600` (exact), so the norms keep their relative accuracy over the range of the
+    /// floating-point numbers; the quadrature form does not.
+    pub fn norms(&self, state: &ModalState, cart: &Cart) -> Norms {
+        let modes = self.modes();
+        let (eta, eta_dot) = (&state.eta[..modes], &state.eta_dot[..modes]);
+        let head = [
+            [cart.acceleration, cart.position],
+            [cart.jerk, cart.velocity],
+        ];
+        let (h2, l2) = self.norm_factors.squares(head, eta, eta_dot, [1.0, 1.0]);
+        let scale = [h2, l2].map(|s| {
+            if s < SQUARES_TINY {
+                SQUARES_RESCALE
+            } else if s > SQUARES_HUGE {
+                1.0 / SQUARES_RESCALE
+            } else {
+                1.0
+            }
+        });
+        if scale == [1.0, 1.0] {
+            return Norms {
+                w_h2: h2.sqrt(),
+                wt_l2: l2.sqrt(),
+            };
+        }
+        let (h2, l2) = self.norm_factors.squares(head, eta, eta_dot, scale);
+        Norms {
+            w_h2: h2.sqrt() / scale[0],
+            wt_l2: l2.sqrt() / scale[1],
+        }
+    }
+
+    /// [`Self::norms`] summed over the quadrature points: the field and its derivatives at each
+    /// point from the modes, squared and weighted (`4 nq N` multiply-adds: 44 points for the
+    /// default `fem` model, `intervals + 1` for `fd`). The reference the factored form is
+    /// checked against.
     ///
     /// The quadrature points are taken 4 at a time (`NORM_BLOCK`) with the mode loop outside, so
     /// the per-point sums over the modes vectorize; each point's sums still add the modes in
     /// order and the points are added in order, so the result does not depend on the block
     /// (the lanes past the last point are computed and not used).
-    pub fn norms(&self, state: &ModalState, cart: &Cart) -> Norms {
+    pub fn norms_quadrature(&self, state: &ModalState, cart: &Cart) -> Norms {
         let (mut h2, mut l2) = (0.0, 0.0);
         let a = cart.acceleration;
         let nq = self.quad_x.len();
