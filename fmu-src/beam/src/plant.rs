@@ -515,30 +515,40 @@ impl Plant {
     /// `F = (int rho + m) f'' + sum Gamma_n eta_n''` (minus `b^T d f''''` with
     /// the static correction), the rate of change of the beam's momentum.
     pub fn base_force(&self, state: &ModalState, cart: &Cart) -> f64 {
-        let mut f = self.total_mass * cart.acceleration - self.static_force * cart.snap;
-        for n in 0..self.modes() {
-            f += self.gamma[n] * self.eta_ddot(n, state, cart.acceleration);
+        let f = self.total_mass * cart.acceleration - self.static_force * cart.snap;
+        self.add_weighted_eta_ddot(f, &self.gamma, state, cart.acceleration)
+    }
+
+    /// `sum + sum_n c_n eta_n''`, the modes added in order, each `eta_n''` formed as
+    /// [`Self::eta_ddot`] forms it (the same operations in the same order, so the same bits),
+    /// over zipped slices: no bounds check in the loop.
+    fn add_weighted_eta_ddot(&self, sum: f64, c: &[f64], state: &ModalState, accel: f64) -> f64 {
+        let n = self.modes();
+        let z = self.config.damping;
+        let modal = self.gamma.iter().zip(&self.omega);
+        let states = state.eta_dot[..n].iter().zip(&state.eta[..n]);
+        let mut s = sum;
+        for (&c, ((&g, &w), (&ed, &e))) in c[..n].iter().zip(modal.zip(states)) {
+            s += c * (-g * accel - 2.0 * z * w * ed - w * w * e);
         }
-        f
+        s
     }
 
     /// Bending moment `EI w_xx` at the clamp, N m, from the balance of the
     /// inertial forces about the clamp (eq. 1.1-1.3 integrated twice):
     /// `EI w_xx(L) = J w_xtt(0) - m L w_tt(0) - int_0^L (L - s) rho w_tt ds`.
     pub fn base_moment(&self, state: &ModalState, cart: &Cart) -> f64 {
-        let mut s = -self.first_moment * cart.acceleration - self.static_moment * cart.snap;
-        for n in 0..self.modes() {
-            s += self.moment[n] * self.eta_ddot(n, state, cart.acceleration);
-        }
-        s
+        let s = -self.first_moment * cart.acceleration - self.static_moment * cart.snap;
+        self.add_weighted_eta_ddot(s, &self.moment, state, cart.acceleration)
     }
 
     /// Vibration energy of the relative motion `1/2 sum (eta'^2 + omega^2 eta^2)`, J.
     pub fn vibration_energy(&self, state: &ModalState) -> f64 {
+        let n = self.modes();
         let mut e = 0.0;
-        for n in 0..self.modes() {
-            let w = self.omega[n];
-            e += state.eta_dot[n] * state.eta_dot[n] + w * w * state.eta[n] * state.eta[n];
+        let states = state.eta_dot[..n].iter().zip(&state.eta[..n]);
+        for (&w, (&ed, &x)) in self.omega.iter().zip(states) {
+            e += ed * ed + w * w * x * x;
         }
         0.5 * e
     }
