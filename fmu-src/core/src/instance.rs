@@ -184,15 +184,23 @@ pub fn to_cstring(s: &str) -> CString {
 
 /// Every Real value handed to the importer is finite: a getter refuses one that is not (the
 /// instance stays usable: the value may depend on an input set since).
+#[inline(always)]
 fn finite(v: &Variable, x: f64) -> Result<f64, CallError> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(CallError::Model(ModelError::Value {
-            name: v.name,
-            reason: format!("{} would be {x}, which is not a valid value", v.name),
-        }))
+        Err(not_finite(v, x))
     }
+}
+
+/// The error of a Real output that is not finite (out of line: the getters' loops stay short).
+#[cold]
+#[inline(never)]
+fn not_finite(v: &Variable, x: f64) -> CallError {
+    CallError::Model(ModelError::Value {
+        name: v.name,
+        reason: format!("{} would be {x}, which is not a valid value", v.name),
+    })
 }
 
 /// The checks a setter applies to a Real before any value is taken: finite, within min/max.
@@ -354,7 +362,9 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// The table row of `vr`, checked to be of type `ty`.
+    /// The table row of `vr`, checked to be of type `ty` (inlined: one table load and a
+    /// comparison per value of a getter's loop).
+    #[inline(always)]
     fn row(
         &self,
         vr: u32,
@@ -540,6 +550,7 @@ impl<M: Model> Instance<M> {
 
     /// `read(model)` on the model `v` is read from: the instance's own, or in Initialization
     /// Mode for an initial unknown the preview built from the parameters set so far.
+    #[inline(always)]
     fn read<R>(
         &self,
         v: &Variable,
