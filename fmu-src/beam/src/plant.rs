@@ -567,7 +567,7 @@ impl Plant {
     ///
     /// A square sum below `2^-960` (norms below about `1e-144`, where the squares of its
     /// terms lose bits as subnormals or vanish: the velocity norm at the end of a move that
-    /// ends exactly at rest; 0 included, so a state exactly 0 costs a second sum) or above
+    /// ends exactly at rest; 0 unless the state is exactly 0) or above
     /// `2^960` (or infinite: overflow) is summed again with its state scaled by `2^600` or
     /// `2^-600` (exact), so the norms keep their relative accuracy over the range of the
     /// floating-point numbers; the quadrature form does not.
@@ -579,15 +579,22 @@ impl Plant {
             [cart.jerk, cart.velocity],
         ];
         let (h2, l2) = self.norm_factors.squares(head, eta, eta_dot, [1.0, 1.0]);
-        let scale = [h2, l2].map(|s| {
+        // The power of two to sum again with (1: none): an exactly zero state gives 0 at once.
+        let rescale = |s: f64, head: [f64; 2], modal: &[f64]| {
             if s < SQUARES_TINY {
-                SQUARES_RESCALE
+                let zero = s == 0.0 && head.iter().chain(modal).all(|&v| v == 0.0);
+                if zero {
+                    1.0
+                } else {
+                    SQUARES_RESCALE
+                }
             } else if s > SQUARES_HUGE {
                 1.0 / SQUARES_RESCALE
             } else {
                 1.0
             }
-        });
+        };
+        let scale = [rescale(h2, head[0], eta), rescale(l2, head[1], eta_dot)];
         if scale == [1.0, 1.0] {
             return Norms {
                 w_h2: h2.sqrt(),
