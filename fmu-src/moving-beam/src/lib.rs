@@ -58,10 +58,13 @@ impl MovingBeam {
     /// An output computed from the simulation and the applied cart motion (0 before
     /// initialization).
     fn computed(&self, f: impl FnOnce(&Sim, &Cart) -> f64) -> Result<f64, ModelError> {
-        Ok(match &self.sim {
-            Some(s) => f(s, &s.cart(&self.cart)),
-            None => 0.0,
-        })
+        self.simulated(|s| f(s, &s.cart(&self.cart)))
+    }
+
+    /// An output computed from the simulation alone (0 before initialization): no cart motion
+    /// formed for outputs that do not use it.
+    fn simulated(&self, f: impl FnOnce(&Sim) -> f64) -> Result<f64, ModelError> {
+        Ok(self.sim.as_ref().map_or(0.0, f))
     }
 
     /// `shape.wI`.

@@ -318,20 +318,20 @@ fmu_core::variable_table! {
             => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|_, c| c.acceleration))
                 .derivatives(|m: &MovingBeam, k| m.drive_derivative(2 + k as usize))),
         output("ff.position", 103, "Planned feedforward f^N", Some("m"), NONE)
-            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff()[0]))
+            => Access::Real(RealAccess::new(|m: &MovingBeam| m.simulated(|s| s.ff()[0]))
                 .derivatives(|m: &MovingBeam, k| m.ff_derivative(k as usize))),
         output("ff.velocity", 104, "Planned feedforward velocity", Some("m/s"), NONE)
-            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff()[1]))
+            => Access::Real(RealAccess::new(|m: &MovingBeam| m.simulated(|s| s.ff()[1]))
                 .derivatives(|m: &MovingBeam, k| m.ff_derivative(1 + k as usize))),
         output("ff.acceleration", 105, "Planned feedforward acceleration", Some("m/s2"), NONE)
-            => Access::Real(RealAccess::new(|m: &MovingBeam| m.computed(|s, _| s.ff()[2]))
+            => Access::Real(RealAccess::new(|m: &MovingBeam| m.simulated(|s| s.ff()[2]))
                 .derivatives(|m: &MovingBeam, k| m.ff_derivative(2 + k as usize))),
         output("ff.jerk", 139, "Planned feedforward jerk", Some("m/s3"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff()[3])),
+            => Access::real(|m: &MovingBeam| m.simulated(|s| s.ff()[3])),
         output("ff.tipPosition", 106, "Planned tip position w(0, t)", Some("m"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff_tip()[0])),
+            => Access::real(|m: &MovingBeam| m.simulated(|s| s.ff_tip()[0])),
         output("ff.tipRotation", 107, "Planned tip rotation w_x(0, t)", Some("rad"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.ff_tip()[1])),
+            => Access::real(|m: &MovingBeam| m.simulated(|s| s.ff_tip()[1])),
         output("tip.position", 108, "Simulated tip position w(0, t)", Some("m"), POS_ACC_Q)
             => Access::real(|m: &MovingBeam| m.computed(|s, c| s.plant.tip_position(&s.state, c))),
         output("tip.velocity", 109, "Simulated tip velocity w_t(0, t)", Some("m/s"), VEL_ACC_QD)
@@ -343,7 +343,7 @@ fmu_core::variable_table! {
         output("base.moment", 112, "Bending moment EI w_xx at the clamp", Some("N.m"), ACC_BOTH)
             => Access::real(|m: &MovingBeam| m.computed(|s, c| s.plant.base_moment(&s.state, c))),
         output("beam.vibrationEnergy", 113, "Energy of the motion relative to the cart", Some("J"), BOTH)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.plant.vibration_energy(&s.state))),
+            => Access::real(|m: &MovingBeam| m.simulated(|s| s.plant.vibration_energy(&s.state))),
         output("probe.w", 114, "Displacement w(probe.x, t)", Some("m"), POS_ACC_Q)
             => Access::real(|m: &MovingBeam| m.computed(|s, c| s.probe.w(&s.state, c))),
         output("beam.normH2", 115, "H2(0, L) norm of w(., t): sqrt(int w^2 + w_x^2 + w_xx^2 dx) in SI units (the paper's residual measure)", None, ALL_BOTH)
@@ -373,11 +373,11 @@ fmu_core::variable_table! {
         output("shape.v9", 137, "w_t at x = 9L/10", Some("m/s"), VEL_QD) => Access::real(|m: &MovingBeam| m.shape_v(9)),
         output("shape.v10", 138, "w_t at x = L (clamp)", Some("m/s"), VEL_QD) => Access::real(|m: &MovingBeam| m.shape_v(10)),
         output("move.duration", 140, "Duration of the latest move started (the planner.* move before any command): planner.T, or that move's minimal duration (planner.timing = minimal), plus the input shaper's length (ff.method = zv, zvd, ei)", Some("s"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.move_status().duration)),
+            => Access::real(|m: &MovingBeam| m.simulated(|s| s.move_status().duration)),
         output("move.target", 143, "Position the moves started so far come to rest at (the last command's target, or planner.yT's value)", Some("m"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.move_status().target)),
+            => Access::real(|m: &MovingBeam| m.simulated(|s| s.move_status().target)),
         output("move.remaining", 145, "Time until the last running move ends (0 at rest)", Some("s"), NONE)
-            => Access::real(|m: &MovingBeam| m.computed(|s, _| s.move_status().remaining)),
+            => Access::real(|m: &MovingBeam| m.simulated(|s| s.move_status().remaining)),
         boolean_output("limits.exceeded", 141, "The planned cart motion exceeds a limits.* (planner.timing = fixed): the planner.* move's (a warning at initialization names each), or from a command on, that command's move with the moves running then (a warning when it starts)")
             => Access::boolean(|m: &MovingBeam| Ok(m.sim.as_ref().is_some_and(|s| s.motion_limits_exceeded()))),
         boolean_output("move.active", 142, "A move is running (the planner.* move, or a command's)")
