@@ -58,8 +58,8 @@ const SQUARES_RESCALE: f64 = f64::from_bits((1023 + 600) << 52);
 /// the Gram matrix's squared condition never enters. A semidefinite Gram matrix (a zero
 /// column: no static correction, `d = 0`) only gives a zero column of `R`; `R` is never
 /// inverted. Then `|R z|^2` is a sum of squares (no cancellation in it) in
-/// `(N + 2) (N + 3) / 2` multiply-adds per norm instead of `2 nq N`, whatever the number of
-/// quadrature points.
+/// `(N + 2) (N + 3) / 2` multiply-adds per norm instead of the quadrature's `3 nq N` and
+/// `nq N`, whatever the number of quadrature points.
 #[derive(Debug, Clone)]
 struct NormFactors {
     /// `N + 2`.
