@@ -26,8 +26,9 @@
 //! that quantity's largest magnitude at the nodes (the coefficients of these functions decay
 //! geometrically, so the interpolation error is of the order of the last ones); at most
 //! [`MAX_PIECES`], beyond which no table is built and the exact jets are used. `U` is Gevrey
-//! of order `s` but not analytic at `0` and `T`; there it is below `1e-16` of its maximum over
-//! a stretch much wider than a piece, so the end pieces converge too.
+//! of order `s` but not analytic at `0` and `T`; the end pieces are held to the same tail test
+//! (all of `U`'s derivatives vanish there, so the values on them are small against the
+//! maximum), and the tests sample a tenth of their times within `1e-3 T` of the ends.
 //!
 //! Convergence study (`cargo test --release -p planner --test unit_table -- --ignored
 //! --nocapture`: the largest error over 20,000 random times of each quantity relative to its
