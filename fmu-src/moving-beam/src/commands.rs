@@ -4,7 +4,8 @@
 //! target (`planner::MoveChain`: the flat output gains `(target - y_old(end)) Phi(t - t1)`),
 //! lasting `planner.T` with `planner.timing = fixed`, or with `minimal` the shortest whose
 //! planned cart motion, summed with the moves still running, respects `limits.*` (planned when
-//! the command arrives: a schedule entry when the step that reaches it starts). A schedule is `"t1:y1; t2:y2; ..."` (time in s : target in m),
+//! the command arrives: a schedule entry when the step that reaches it starts). A schedule is
+//! `"t1:y1; t2:y2; ..."` (time in s : target in m),
 //! entries separated by `;`, blanks ignored, an empty string (the default) is none.
 
 use crate::errors::limit_parameter;

@@ -194,7 +194,7 @@ impl Model for MovingBeam {
             notes.warn(w);
         }
         commands::prepare_limit_checks(&sim.chain, sim.limits());
-        sim.commands_exceeded = commands::warn_combined_limits(&sim.chain, sim.limits(), 0, notes);
+        sim.warn_combined_limits(0, notes);
         if let Some(x) = self.command {
             if let Some(reason) = sim.command_refusal(x) {
                 notes.warn(format!(
@@ -217,8 +217,7 @@ impl Model for MovingBeam {
         sim.settle_before_step(t, h, command);
         sim.commands_at(t, command, notes);
         sim.step(t, h, &self.cart, notes)?;
-        sim.commands_exceeded |=
-            commands::warn_combined_limits(&sim.chain, sim.limits(), taken, notes);
+        sim.warn_combined_limits(taken, notes);
         if !sim.drives_cart() {
             self.cart.advance(h);
         }
@@ -291,8 +290,7 @@ impl Model for MovingBeam {
             .ok_or_else(|| ModelError::NotProvided("events before initialization".into()))?;
         let taken = commands::taken(&sim.chain);
         sim.commands_at(t, command, notes);
-        sim.commands_exceeded |=
-            commands::warn_combined_limits(&sim.chain, sim.limits(), taken, notes);
+        sim.warn_combined_limits(taken, notes);
         sim.set_time(t)?;
         Ok(EventUpdate {
             next_event_time: sim.next_event_after(t),

@@ -85,7 +85,7 @@ pub struct Sim {
     /// Peaks against the limits (`None`: fixed timing, no limit set).
     pub report: Option<LimitReport>,
     /// A command's move exceeded a limit together with the moves running with it (fixed
-    /// timing; warned about when it was given).
+    /// timing; warned about when it was given: [`Self::warn_combined_limits`]).
     pub commands_exceeded: bool,
     /// The minimal move as plain data (`planner.timing = minimal`), for the FMU state.
     pub minimal_move: Option<Move>,
@@ -896,6 +896,13 @@ impl Sim {
         } else {
             Cart::from(*inputs.coefficients())
         }
+    }
+
+    /// [`commands::warn_combined_limits`] for the commands taken after the first `before`; a
+    /// limit exceeded sets `limits.exceeded` from then on.
+    pub fn warn_combined_limits(&mut self, before: u64, notes: &mut Notes) {
+        self.commands_exceeded |=
+            commands::warn_combined_limits(&self.chain, &self.limits, before, notes);
     }
 
     /// Whether the fixed-duration move, or a command's move together with the moves running

@@ -72,17 +72,15 @@ const OUTPUTS: [&str; 9] = [
 ];
 
 /// The outputs at every communication point of a run with steps of `h` (time first, then
-/// [`OUTPUTS`], then `move.active` as 0/1), and the wall time of the steps at the commands.
-fn run(h: f64, by_input: bool) -> (Vec<[f64; 11]>, Vec<f64>) {
+/// [`OUTPUTS`], then `move.active` as 0/1).
+fn run(h: f64, by_input: bool) -> Vec<[f64; 11]> {
     let mut m = start(&params(!by_input));
     let steps = (STOP / h).round() as usize;
     let mut rows = Vec::with_capacity(steps + 1);
-    let mut replans = Vec::new();
     for k in 0..=steps {
         let t = k as f64 * h;
-        let command = COMMANDS.iter().find(|c| (c.0 - t).abs() < 1e-9);
         if by_input {
-            if let Some(&(_, y)) = command {
+            if let Some(&(_, y)) = COMMANDS.iter().find(|c| (c.0 - t).abs() < 1e-9) {
                 set(&mut m, "cmd.position", &Value::Real(y)).unwrap();
             }
         }
@@ -94,20 +92,16 @@ fn run(h: f64, by_input: bool) -> (Vec<[f64; 11]>, Vec<f64>) {
         row[10] = f64::from(u8::from(boolean(&m, "move.active")));
         rows.push(row);
         if k < steps {
-            let clock = Instant::now();
             assert_eq!(m.do_step(t, h).unwrap(), Status::Ok, "step at {t}");
-            if command.is_some() {
-                replans.push(clock.elapsed().as_secs_f64());
-            }
         }
     }
     assert_eq!(integer(&m, "move.count"), 5);
-    (rows, replans)
+    rows
 }
 
 #[test]
 fn minimal_commands_respect_the_limits_together_and_end_at_rest() {
-    let (rows, replans) = run(1e-3, false);
+    let rows = run(1e-3, false);
     // The limits at every 1 ms over the whole run, the running moves summed (velocity and
     // acceleration as planned, the jerk from the planned jerk output).
     for (k, lim) in LIMITS.iter().enumerate() {
@@ -158,7 +152,7 @@ fn minimal_commands_respect_the_limits_together_and_end_at_rest() {
             rows[i][9]
         })
         .collect();
-    println!("move durations {durations:?}, re-plan steps {replans:?} s");
+    println!("move durations {durations:?}");
     assert!(
         durations.iter().all(|d| *d > 0.5 && *d < 3.0),
         "{durations:?}"
@@ -167,9 +161,9 @@ fn minimal_commands_respect_the_limits_together_and_end_at_rest() {
 
 #[test]
 fn the_input_route_and_the_step_size_agree_with_the_schedule() {
-    let (schedule, _) = run(1e-3, false);
-    let (input, _) = run(1e-3, true);
-    let (coarse, _) = run(1e-2, false);
+    let schedule = run(1e-3, false);
+    let input = run(1e-3, true);
+    let coarse = run(1e-2, false);
     // The positions, rates and energy (the move.* outputs at a command's own time differ by
     // design: a schedule entry is known before the step that starts it, a cmd.position value
     // only when that step takes it).

@@ -425,15 +425,10 @@ impl MoveChain {
         if state.folded_count == 0 && (state.folded != 0.0 || state.folded_duration != 0.0) {
             return bad("a folded amplitude or duration without folded steps".into());
         }
-        if state.folded_count > 0 {
-            let latest = Step {
-                duration: state.folded_duration,
-                weights: Vec::new(),
-                ..Step::bump(state.time, 0.0, 0.0)
-            };
-            if self.minimal.is_none() || state.folded_duration != 0.0 {
-                self.check_duration(&latest).map_err(ChainError::BadState)?;
-            }
+        // The latest folded move's duration (0 only for a minimal chain's null step).
+        if state.folded_count > 0 && (self.minimal.is_none() || state.folded_duration != 0.0) {
+            self.check_duration(state.time, state.folded_duration)
+                .map_err(ChainError::BadState)?;
         }
         let mut last = f64::NEG_INFINITY;
         for s in &state.steps {
@@ -452,47 +447,45 @@ impl MoveChain {
         Ok(())
     }
 
+    /// Whether a restored move's duration (s; the move at `start`, s) is one of this chain's:
+    /// the planner's `T` (bitwise) with fixed timing, finite in `(0, MAX_DURATION]` with
+    /// minimal timing.
+    fn check_duration(&self, start: f64, duration: f64) -> Result<(), String> {
+        let ok = match self.minimal {
+            None => duration.to_bits() == self.step_duration().to_bits(),
+            Some(_) => duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION,
+        };
+        if ok {
+            return Ok(());
+        }
+        Err(format!(
+            "move at {start} s: duration {duration} s (planner.T = {} s)",
+            self.step_duration()
+        ))
+    }
+
     /// Whether a restored step's shape is one this chain gives its commands: the planner's
     /// `T` (bitwise) and no weights with fixed timing; with minimal timing a finite duration in
     /// `(0, MAX_DURATION]` (0 only for a null step of amplitude 0) and `J` finite weights that
     /// meet the normalization `sum_j a_j Phi_j(1) = 1` to [`NORMALIZATION_TOLERANCE`]. (The
     /// limits are not measured again: that would take [`PEAK_SAMPLES`] evaluations of the
     /// chain per step.)
-    /// Whether a restored step's duration is one of this chain's: the planner's `T` (bitwise)
-    /// with fixed timing, finite in `(0, MAX_DURATION]` with minimal timing.
-    fn check_duration(&self, s: &Step) -> Result<(), String> {
-        let ok = match self.minimal {
-            None => s.duration.to_bits() == self.step_duration().to_bits(),
-            Some(_) => s.duration.is_finite() && s.duration > 0.0 && s.duration <= MAX_DURATION,
-        };
-        if ok {
-            return Ok(());
-        }
-        Err(format!(
-            "move at {} s: duration {} s (planner.T = {} s)",
-            s.start,
-            s.duration,
-            self.step_duration()
-        ))
-    }
-
     fn check_shape(&self, s: &Step) -> Result<(), String> {
         let at = format!("step at {} s", s.start);
         let Some(m) = &self.minimal else {
-            if s.weights.is_empty() && s.duration.to_bits() == self.step_duration().to_bits() {
+            self.check_duration(s.start, s.duration)?;
+            if s.weights.is_empty() {
                 return Ok(());
             }
             return Err(format!(
-                "{at}: duration {} s with {} weights, fixed timing has planner.T = {} s and the                  Gevrey bump",
-                s.duration,
-                s.weights.len(),
-                self.step_duration()
+                "{at}: {} weights, fixed timing has the Gevrey bump",
+                s.weights.len()
             ));
         };
         if s.duration == 0.0 && s.amplitude == 0.0 && s.weights.is_empty() {
             return Ok(());
         }
-        self.check_duration(s)?;
+        self.check_duration(s.start, s.duration)?;
         if s.weights.len() != m.basis.len() || s.weights.iter().any(|w| !w.is_finite()) {
             return Err(format!(
                 "{at}: {} weights, the basis has {} (finite)",
@@ -565,23 +558,26 @@ impl MoveChain {
                 max: MAX_STEPS,
             });
         }
-        let amplitude = target - self.final_target();
+        let from = self.final_target();
+        let amplitude = target - from;
         let step = match &self.minimal {
             None => Step::bump(t, amplitude, self.step_duration()),
-            Some(m) => self.minimal_step(m, t, amplitude)?,
+            Some(m) => self.minimal_step(m, t, from, amplitude)?,
         };
         self.state.steps.push(step);
         self.state.time = t;
         Ok(())
     }
 
-    /// The shortest step at `t` (s) of amplitude `A` (m) whose cart motion, added to the
-    /// chain's as it stands, respects the limits ([`TimeOptimizer::minimal_move`] with the
-    /// chain as [`Base::Motion`]); a null step (duration 0) for `A = 0`.
+    /// The shortest step at `t` (s) of amplitude `A` (m) from the rest value `from` (m) of the
+    /// chain as it stands, whose cart motion added to the chain's respects the limits
+    /// ([`TimeOptimizer::minimal_move`] with the chain as [`Base::Motion`]); a null step
+    /// (duration 0) for `A = 0`.
     fn minimal_step(
         &self,
         m: &MinimalCommands,
         t: f64,
+        from: f64,
         amplitude: f64,
     ) -> Result<Step, ChainError> {
         if amplitude == 0.0 {
@@ -601,7 +597,7 @@ impl MoveChain {
         };
         // At rest from `t` on: the move from rest (the optimizer's symmetric program when no
         // travel is limited, about a tenth of the work of a running base's).
-        let rest = self.rests_from(t).then(|| self.final_target());
+        let rest = self.rests_from(t).then_some(from);
         let req = MoveRequest {
             start: t,
             amplitude,
@@ -1014,8 +1010,8 @@ impl MoveChain {
 
     /// [`Self::input_derivatives_and_tip`] from the unit table where it applies (see there):
     /// `None` for a shaped input, a plain chain (the planner decides), minimal timing (the
-    /// planner's or the commands'), more derivatives than the table holds, no table, or a
-    /// running step that is not the planner's bump (the exact path then writes all of `out`).
+    /// planner's or the commands'), more derivatives than the table holds, or no table (the
+    /// exact path then writes all of `out`).
     fn tabled_outputs(&self, t: f64, out: &mut [f64]) -> Option<(usize, [f64; 2])> {
         use crate::unit_table::TABLE_DERIVATIVES;
         let eligible = self.shaper.is_none()
@@ -1029,11 +1025,7 @@ impl MoveChain {
         if let Some(y) = self.constant_flat_output(t) {
             return Some(self.outputs_of_constant(y, out));
         }
-        let big_t = self.step_duration();
         let table = self.planner.unit_table()?;
-        if table.duration() != big_t {
-            return None;
-        }
         let (valid, mut tip) = self.planner.input_derivatives_and_tip(t, out);
         if valid < out.len() {
             return None;
@@ -1050,9 +1042,8 @@ impl MoveChain {
                 resting += s.amplitude;
                 continue;
             }
-            if !s.weights.is_empty() || s.duration != big_t {
-                return None;
-            }
+            // Without minimal timing every step is the planner's bump (`command`, `restore`).
+            debug_assert!(s.weights.is_empty() && s.duration == table.duration());
             let u = table.eval(tau);
             for (o, v) in out.iter_mut().zip(&u[..n]) {
                 *o += s.amplitude * v;

@@ -577,7 +577,6 @@ impl TimeOptimizer {
             lp_solves: 0,
             lp_iterations: 0,
             added: 0,
-            capped: matches!(req.base, Base::Motion(_)),
         };
         let lo = lower_bound(req);
         let (lo_trial, mut hi) = st.first_feasible(lo)?;
@@ -593,7 +592,7 @@ impl TimeOptimizer {
             // COARSE_TOLERANCE of the duration: the fine grid's points move the optimum by more
             // than that (its programs start warm from the coarse vertex), and the coarse
             // programs of a running base are the expensive ones (hundreds of iterations).
-            let now = if matches!(req.base, Base::Motion(_)) && st.coarse.is_some() {
+            let now = if st.on_running_plan() && st.coarse.is_some() {
                 tol.max(COARSE_TOLERANCE * hi.big_t)
             } else {
                 tol
@@ -716,9 +715,6 @@ struct Search<'a, 'r> {
     lp_solves: usize,
     lp_iterations: usize,
     added: usize,
-    /// A move on a running plan ([`Base::Motion`], a run-time command): a program that stalls
-    /// after [`RUNNING_PLAN_ITERATIONS`] counts as infeasible, without a cold retry.
-    capped: bool,
 }
 
 /// Iteration cap of a program of a move on a running plan ([`Base::Motion`]). Its programs
@@ -729,6 +725,13 @@ struct Search<'a, 'r> {
 pub const RUNNING_PLAN_ITERATIONS: usize = 1000;
 
 impl Search<'_, '_> {
+    /// A move on a running plan ([`Base::Motion`], a run-time command): its programs stop at
+    /// [`RUNNING_PLAN_ITERATIONS`] and a stalled one counts as infeasible, without a cold
+    /// retry; its coarse bracket is narrowed to [`COARSE_TOLERANCE`].
+    fn on_running_plan(&self) -> bool {
+        matches!(self.req.base, Base::Motion(_))
+    }
+
     /// From `lo` (s), doubling the duration until a program is feasible: the last infeasible
     /// trial (if any) and the first feasible one.
     fn first_feasible(&mut self, lo: f64) -> Result<(Option<Trial>, Trial), LimitError> {
@@ -873,12 +876,11 @@ impl Search<'_, '_> {
             // The omitted term scales like T^-(2N + 2 + k): on a running plan the first step is
             // the duration that scaling gives (with 1 % to spare), not many 5 % steps, each a
             // search of the points between the grid's.
-            let t = match self.req.base {
-                Base::Motion(_) if tries == 1 => {
-                    let p = (2 * n_terms + 3) as f64;
-                    hi.big_t * (ratio / SERIES_LIMIT_RATIO).powf(1.0 / p).max(1.0) * 1.01
-                }
-                _ => hi.big_t * 1.05,
+            let t = if self.on_running_plan() && tries == 1 {
+                let p = (2 * n_terms + 3) as f64;
+                hi.big_t * (ratio / SERIES_LIMIT_RATIO).powf(1.0 / p).max(1.0) * 1.01
+            } else {
+                hi.big_t * 1.05
             };
             hi = self.solve(t, Some(&hi.active))?;
             self.refine(&hi)?;
@@ -999,7 +1001,7 @@ impl Search<'_, '_> {
                 e
             },
             eq_rhs: vec![1.0],
-            max_iterations: if self.capped {
+            max_iterations: if self.on_running_plan() {
                 RUNNING_PLAN_ITERATIONS
             } else {
                 LP_ITERATIONS
@@ -1102,7 +1104,7 @@ impl Search<'_, '_> {
         let mut candidates: Vec<&[Constraint]> = warm.into_iter().collect();
         candidates.extend(self.recent.iter().rev().map(|v| v.as_slice()));
         let mut res = lp.solve_warm_any(&candidates, WARM_SLACK);
-        if !self.capped
+        if !self.on_running_plan()
             && !candidates.is_empty()
             && matches!(res, Err(LpError::IterationLimit { .. }))
         {

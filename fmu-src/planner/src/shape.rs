@@ -463,12 +463,7 @@ impl Transition {
 
     /// The jet in `tau` of `Phi(tau / T)` (0 before the move, `Phi(1)` after).
     pub fn phi_jet_in_time(&self, tau: f64, order: usize) -> Jet {
-        TransitionRef {
-            basis: &self.basis,
-            weights: &self.weights,
-            duration: self.duration,
-        }
-        .phi_jet_in_time(tau, order)
+        transition_jet_in_time(&self.basis, &self.weights, self.duration, tau, order)
     }
 
     /// The jet in `tau` of `psi = 1 - Phi(tau / T)`: 1 before the move, 0 after it.
@@ -511,12 +506,7 @@ impl Move {
         if tau >= self.duration {
             return Jet::constant(1.0, order);
         }
-        let tr = TransitionRef {
-            basis,
-            weights: &self.weights,
-            duration: self.duration,
-        };
-        tr.phi_jet_in_time(tau, order)
+        transition_jet_in_time(basis, &self.weights, self.duration, tau, order)
     }
 
     /// The move's contribution to the cart motion `f = sum_{l <= N} c_l y^(2l)`, and its
@@ -568,31 +558,14 @@ pub fn transition_jet_in_time(
     tau: f64,
     order: usize,
 ) -> Jet {
-    TransitionRef {
-        basis,
-        weights,
-        duration,
+    let mut j = basis.phi_jet(weights, tau / duration, order);
+    let inv = 1.0 / duration;
+    let mut f = 1.0;
+    for k in 1..=j.order() {
+        f *= inv;
+        j.set_coeff(k, j.coeff(k) * f);
     }
-    .phi_jet_in_time(tau, order)
-}
-
-struct TransitionRef<'a> {
-    basis: &'a TransitionBasis,
-    weights: &'a [f64],
-    duration: f64,
-}
-
-impl TransitionRef<'_> {
-    fn phi_jet_in_time(&self, tau: f64, order: usize) -> Jet {
-        let mut j = self.basis.phi_jet(self.weights, tau / self.duration, order);
-        let inv = 1.0 / self.duration;
-        let mut f = 1.0;
-        for k in 1..=j.order() {
-            f *= inv;
-            j.set_coeff(k, j.coeff(k) * f);
-        }
-        j
-    }
+    j
 }
 
 #[cfg(test)]
