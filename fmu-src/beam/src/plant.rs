@@ -505,10 +505,14 @@ impl Plant {
     /// importer's integrator.
     #[inline]
     pub fn eta_ddot(&self, n: usize, state: &ModalState, accel: f64) -> f64 {
-        let w = self.omega[n];
-        -self.gamma[n] * accel
-            - 2.0 * self.config.damping * w * state.eta_dot[n]
-            - w * w * state.eta[n]
+        modal_acceleration(
+            self.gamma[n],
+            self.omega[n],
+            self.config.damping,
+            state.eta_dot[n],
+            state.eta[n],
+            accel,
+        )
     }
 
     /// Force the cart exerts on the beam, positive along `+w`, N:
@@ -519,9 +523,9 @@ impl Plant {
         self.add_weighted_eta_ddot(f, &self.gamma, state, cart.acceleration)
     }
 
-    /// `sum + sum_n c_n eta_n''`, the modes added in order, each `eta_n''` formed as
-    /// [`Self::eta_ddot`] forms it (the same operations in the same order, so the same bits),
-    /// over zipped slices: no bounds check in the loop.
+    /// `sum + sum_n c_n eta_n''`, the modes added in order, each `eta_n''` by
+    /// [`modal_acceleration`] as in [`Self::eta_ddot`], over zipped slices: no bounds check in
+    /// the loop.
     fn add_weighted_eta_ddot(&self, sum: f64, c: &[f64], state: &ModalState, accel: f64) -> f64 {
         let n = self.modes();
         let z = self.config.damping;
@@ -529,7 +533,7 @@ impl Plant {
         let states = state.eta_dot[..n].iter().zip(&state.eta[..n]);
         let mut s = sum;
         for (&c, ((&g, &w), (&ed, &e))) in c[..n].iter().zip(modal.zip(states)) {
-            s += c * (-g * accel - 2.0 * z * w * ed - w * w * e);
+            s += c * modal_acceleration(g, w, z, ed, e, accel);
         }
         s
     }
@@ -722,4 +726,18 @@ impl Plant {
         }
         Ok(())
     }
+}
+/// `eta'' = -Gamma f'' - 2 zeta omega eta' - omega^2 eta` of one mode (`gamma` = Gamma,
+/// `omega` rad/s, `zeta` the damping ratio, `eta_dot`, `eta` its state, `accel` = f'' m/s^2):
+/// the one formula of [`Plant::eta_ddot`] and the weighted sums over the modes.
+#[inline(always)]
+fn modal_acceleration(
+    gamma: f64,
+    omega: f64,
+    zeta: f64,
+    eta_dot: f64,
+    eta: f64,
+    accel: f64,
+) -> f64 {
+    -gamma * accel - 2.0 * zeta * omega * eta_dot - omega * omega * eta
 }

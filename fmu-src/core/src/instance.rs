@@ -349,10 +349,15 @@ impl<M: Model> Instance<M> {
         &self.guid
     }
 
-    /// Check that `f` belongs to the instance's interface and its mask allows the current
-    /// state.
+    /// Whether `f` belongs to the instance's interface and its mask allows the current state
+    /// (the one rule of both ABIs' guards).
+    pub fn may_call(&self, f: Function) -> bool {
+        f.belongs_to(self.interface) && f.allowed_in(self.clock.state)
+    }
+
+    /// [`Self::may_call`], refused as an illegal call sequence naming `f`'s FMI 2.0 function.
     pub fn check_state(&self, f: Function) -> Result<(), CallError> {
-        if f.belongs_to(self.interface) && f.allowed_in(self.clock.state) {
+        if self.may_call(f) {
             Ok(())
         } else {
             Err(CallError::IllegalCallSequence {
@@ -839,15 +844,13 @@ impl<M: Model> Instance<M> {
     /// those exit of initialization would give, like every initial unknown).
     pub fn get_continuous_states(&self, out: &mut [f64]) -> Result<(), CallError> {
         Self::check_count("fmi2GetContinuousStates", out.len(), self.states.len())?;
-        let rows: Vec<usize> = self.states.iter().map(|s| s.0).collect();
-        self.read_rows(&rows, out)
+        self.read_rows(self.states.iter().map(|s| s.0), out)
     }
 
     /// `fmi2GetDerivatives`: the values of the derivative variables.
     pub fn get_derivatives(&self, out: &mut [f64]) -> Result<(), CallError> {
         Self::check_count("fmi2GetDerivatives", out.len(), self.states.len())?;
-        let rows: Vec<usize> = self.states.iter().map(|s| s.1).collect();
-        self.read_rows(&rows, out)
+        self.read_rows(self.states.iter().map(|s| s.1), out)
     }
 
     /// `fmi2GetNominalsOfContinuousStates`.
@@ -866,11 +869,16 @@ impl<M: Model> Instance<M> {
         Self::check_count("fmi2GetEventIndicators", out.len(), 0)
     }
 
-    /// The Real values of table rows `rows` into `out`, each finite.
-    fn read_rows(&self, rows: &[usize], out: &mut [f64]) -> Result<(), CallError> {
-        for (row, o) in rows.iter().zip(out.iter_mut()) {
-            let v = &M::DEFINITION.variables[*row];
-            let Access::Real(a) = &M::ACCESS[*row] else {
+    /// The Real values of table rows `rows` into `out`, each finite (no allocation: an
+    /// integrator calls the state and derivative getters once per right-hand side).
+    fn read_rows(
+        &self,
+        rows: impl Iterator<Item = usize>,
+        out: &mut [f64],
+    ) -> Result<(), CallError> {
+        for (row, o) in rows.zip(out.iter_mut()) {
+            let v = &M::DEFINITION.variables[row];
+            let Access::Real(a) = &M::ACCESS[row] else {
                 unreachable!("state rows are Reals (checked by the modelDescription validation)")
             };
             *o = finite(v, self.read(v, a.get)?)?;

@@ -49,7 +49,7 @@ pub fn guard<M: Model>(
         // SAFETY: by the FMI contract `c` came from an instantiation for `M` and is
         // not freed; the reference lives only inside this closure.
         let inst = unsafe { &mut *ptr };
-        if !(f.belongs_to(inst.interface()) && f.allowed_in(inst.state())) {
+        if !inst.may_call(f) {
             return Err(CallError::IllegalCallSequence {
                 function: name,
                 state: inst.state(),

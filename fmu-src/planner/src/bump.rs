@@ -238,26 +238,16 @@ impl GevreyBump {
         self.ln_normalizing_integral().exp()
     }
 
-    /// `int_0^t e` for `t` in `[0, T/2]`.
-    fn cumulative(&self, t: f64) -> f64 {
-        let i = match self.starts.binary_search_by(|v| v.total_cmp(&t)) {
-            Ok(i) => return self.cumulative[i],
-            Err(i) => i - 1,
-        };
-        self.cumulative[i] + self.rule(self.starts[i], t)
-    }
-
-    /// `psi(t)` for any real `t` (1 before 0, 0 after `T`).
+    /// `psi(t)` for any real `t` (1 before 0, 0 after `T`): inside, the cumulative panel
+    /// integral to `t` (or `T - t`, whichever is nearer) plus one Gauss rule from the panel
+    /// start ([`PendingValue`], the same evaluation [`Self::jet`] interleaves with its series).
     pub fn value(&self, t: f64) -> f64 {
-        let half = 0.5 * self.duration;
         if t <= 0.0 {
             1.0
         } else if t >= self.duration {
             0.0
-        } else if t <= half {
-            1.0 - self.cumulative(t) / self.ie
         } else {
-            self.cumulative(self.duration - t) / self.ie
+            PendingValue::new(self, t).finish(self)
         }
     }
 
@@ -337,9 +327,10 @@ impl GevreyBump {
     }
 }
 
-/// [`GevreyBump::value`] at one `t` in `(0, T)` with the integrand at the quadrature nodes
-/// evaluated one at a time ([`Self::step`]) and summed in node order ([`Self::finish`]): the
-/// same operations as `value`, in an order that lets them overlap other work.
+/// `psi(t)` at one `t` in `(0, T)` ([`GevreyBump::value`]): the cumulative panel integral to
+/// the panel start plus one Gauss rule to `t`, the integrand at the rule's nodes evaluated one
+/// at a time ([`Self::step`], so that [`GevreyBump::jet`] can interleave them with its series)
+/// and summed in node order ([`Self::finish`]).
 struct PendingValue {
     /// `int_0^{start} e` of the panel the rule starts from.
     base: f64,
@@ -414,10 +405,24 @@ mod tests {
     fn jet_value_is_value_bitwise() {
         for (s, big_t) in [(1.5, 3.0), (1.2, 0.7), (1.9, 40.0)] {
             let b = GevreyBump::new(s, big_t).unwrap();
+            // The reference: the panel sums and one `rule` from the panel start, written
+            // directly (not through the interleaved `PendingValue`).
+            let cumulative = |t: f64| match b.starts.binary_search_by(|v| v.total_cmp(&t)) {
+                Ok(i) => b.cumulative[i],
+                Err(i) => b.cumulative[i - 1] + b.rule(b.starts[i - 1], t),
+            };
+            let reference = |t: f64| {
+                if t <= 0.5 * big_t {
+                    1.0 - cumulative(t) / b.ie
+                } else {
+                    cumulative(big_t - t) / b.ie
+                }
+            };
             let starts: Vec<f64> = b.starts.iter().flat_map(|&x| [x, big_t - x]).collect();
             let grid = (1..1000).map(|i| big_t * i as f64 / 1000.0);
             let ends = [1e-300, 1e-30, 1e-3 * big_t, big_t * (1.0 - 1e-12)];
             for t in grid.chain(starts).chain(ends) {
+                assert_eq!(b.value(t).to_bits(), reference(t).to_bits(), "t = {t}");
                 for order in [1, 5, 25] {
                     assert_eq!(
                         b.jet(t, order).value().to_bits(),

@@ -113,15 +113,20 @@ impl std::fmt::Debug for UnitTable {
     }
 }
 
-/// The exact outputs of the unit step `Phi = 1 - psi` at `tau` (s).
-fn exact_unit(planner: &Planner, tau: f64) -> [f64; QUANTITIES] {
-    let order = planner.output_jet_order(TABLE_DERIVATIVES);
-    let y = -planner.bump().jet(tau, order) + 1.0;
+/// The [`QUANTITIES`] outputs of the flat output's jet `y` (the cart derivatives, then the
+/// tip position and rotation).
+fn outputs_of(planner: &Planner, y: &crate::jet::Jet) -> [f64; QUANTITIES] {
     let mut out = [0.0; QUANTITIES];
-    let (_, tip) = planner.outputs_from_flat_jet(&y, &mut out[..TABLE_DERIVATIVES]);
+    let (_, tip) = planner.outputs_from_flat_jet(y, &mut out[..TABLE_DERIVATIVES]);
     out[TABLE_DERIVATIVES] = tip[0];
     out[TABLE_DERIVATIVES + 1] = tip[1];
     out
+}
+
+/// The exact outputs of the unit step `Phi = 1 - psi` at `tau` (s).
+fn exact_unit(planner: &Planner, tau: f64) -> [f64; QUANTITIES] {
+    let order = planner.output_jet_order(TABLE_DERIVATIVES);
+    outputs_of(planner, &(-planner.bump().jet(tau, order) + 1.0))
 }
 
 impl UnitTable {
@@ -170,11 +175,7 @@ impl UnitTable {
             .map(|i| (PI * i as f64 / (2 * m) as f64).cos())
             .collect();
         let order = planner.output_jet_order(TABLE_DERIVATIVES);
-        let one = crate::jet::Jet::constant(1.0, order);
-        let mut rest = [0.0; QUANTITIES];
-        let (_, tip) = planner.outputs_from_flat_jet(&one, &mut rest[..TABLE_DERIVATIVES]);
-        rest[TABLE_DERIVATIVES] = tip[0];
-        rest[TABLE_DERIVATIVES + 1] = tip[1];
+        let rest = outputs_of(planner, &crate::jet::Jet::constant(1.0, order));
         // psi(T - t) = 1 - psi(t), so Phi^(k)(T - tau) = (-1)^(k+1) Phi^(k)(tau) for k >= 1 and
         // U_q(T - tau) = R_q + sign_q U_q(tau): sign -1 for f^(n) with n even and for the tip
         // values (sums of even derivatives), +1 for n odd. The nodes of piece `pieces - 1 - i`

@@ -317,7 +317,20 @@ fn rest_values_are_the_exact_constant_outputs() {
     for case in cases() {
         let p = planner(&case, "1", "1", 0.0);
         let table = p.unit_table().unwrap();
-        assert_eq!(*table.rest(), planner_exact(&p, -1.0), "{}", case.name);
+        // The constant flat output 1 through the series' own coefficients (paper Sec. 4 and 6:
+        // f = c_0, tip y1 = b_0, rotation y2 = -a_0), not through the outputs' code path; and
+        // physically the rigid beam at rest at 1 m.
+        let r = table.rest();
+        let (c0, a0, b0) = (
+            p.input_coefficients()[0],
+            p.l1_coefficients()[0],
+            p.l2_coefficients()[0],
+        );
+        assert_eq!(r[0], c0, "{}", case.name);
+        assert_eq!(r[TABLE_DERIVATIVES], b0, "{}", case.name);
+        assert_eq!(r[TABLE_DERIVATIVES + 1], -a0, "{}", case.name);
+        assert!((r[0] - 1.0).abs() <= 1e-14 && (r[TABLE_DERIVATIVES] - 1.0).abs() <= 1e-14);
+        assert!(r[TABLE_DERIVATIVES + 1].abs() <= 1e-14, "{}", case.name);
         assert_eq!(
             table.rest()[1..TABLE_DERIVATIVES],
             [0.0; 5],
@@ -351,7 +364,7 @@ fn no_table_with_a_transition() {
 
 /// The convergence study of the table's layout (printed; run with `--ignored --nocapture`):
 /// the largest error of each quantity of the unit step, relative to its largest magnitude, at
-/// 20,000 random times, for degrees 11 to 23 and 8 to 128 pieces.
+/// 20,000 random times, for degrees 15, 19 and 23 and 8 to 128 pieces.
 #[test]
 #[ignore]
 fn convergence_study() {
