@@ -288,8 +288,11 @@ struct Slot<'a> {
     phase: Phase,
     /// The communication point the instance is at, as far as the oracle knows.
     time: f64,
+    /// The start time of the experiment (NaN: not known to the oracle).
+    start: f64,
     stop: Option<f64>,
-    states: Vec<(FmuState, f64)>,
+    /// States taken, with the time and start time they were taken at (NaN: not known).
+    states: Vec<(FmuState, f64, f64)>,
 }
 
 struct Harness<'a> {
@@ -341,6 +344,7 @@ fn new_slot(fmu: &Fmu, me: bool) -> Slot<'_> {
         me,
         phase: Phase::Instantiated,
         time: 0.0,
+        start: 0.0,
         stop: None,
         states: Vec::new(),
     }
@@ -419,7 +423,7 @@ impl<'a> Harness<'a> {
         }
         for s in 0..2 {
             let slot = &mut self.slots[s];
-            for (st, _) in std::mem::take(&mut slot.states) {
+            for (st, _, _) in std::mem::take(&mut slot.states) {
                 assert_eq!(slot.inst.free_state(st), OK);
             }
         }
@@ -451,6 +455,7 @@ impl<'a> Harness<'a> {
                     self.check(s, st, before, must, "fmi2SetupExperiment");
                     if st == OK {
                         self.slots[s].time = start;
+                        self.slots[s].start = start;
                         self.slots[s].stop = stop;
                     }
                 }
@@ -489,6 +494,7 @@ impl<'a> Harness<'a> {
                         let slot = &mut self.slots[s];
                         slot.phase = Phase::Instantiated;
                         slot.time = 0.0;
+                        slot.start = 0.0;
                         slot.stop = None;
                     }
                 }
@@ -505,7 +511,7 @@ impl<'a> Harness<'a> {
                 }
                 Op::FreeAndInstantiate(kind) => {
                     let slot = &mut self.slots[s];
-                    for (st, _) in std::mem::take(&mut slot.states) {
+                    for (st, _, _) in std::mem::take(&mut slot.states) {
                         assert_eq!(slot.inst.free_state(st), OK);
                     }
                     self.slots[s] = new_slot(fmu, kind % 3 == 0);
@@ -595,14 +601,14 @@ impl<'a> Harness<'a> {
                     self.check(s, st, before, None, "fmi2GetFMUstate");
                     if st == OK {
                         assert!(!state.is_null());
-                        let t = self.slots[s].time;
-                        self.slots[s].states.push((state, t));
+                        let (t, start) = (self.slots[s].time, self.slots[s].start);
+                        self.slots[s].states.push((state, t, start));
                     }
                 }
                 Op::SetState(i) => {
                     // A state of either slot: states belong to the FMU, not the instance.
                     let other = &self.slots[usize::from(i % 2 == 1) ^ s];
-                    let Some(&(state, t)) = other
+                    let Some(&(state, t, start)) = other
                         .states
                         .get(*i as usize / 2 % other.states.len().max(1))
                     else {
@@ -614,6 +620,7 @@ impl<'a> Harness<'a> {
                         let slot = &mut self.slots[s];
                         slot.phase = Phase::Unknown;
                         slot.time = t;
+                        slot.start = start;
                     }
                 }
                 Op::FreeState(i) => {
@@ -625,14 +632,15 @@ impl<'a> Harness<'a> {
                         return;
                     }
                     let k = *i as usize % slot.states.len();
-                    let (state, _) = slot.states.swap_remove(k);
+                    let (state, _, _) = slot.states.swap_remove(k);
                     let st = slot.inst.free_state(state);
                     assert_eq!(st, OK, "fmi2FreeFMUstate");
                     self.calls += 1;
                 }
                 Op::Serialize(i) => {
                     let slot = &self.slots[s];
-                    let Some(&(state, _)) = slot.states.get(*i as usize % slot.states.len().max(1))
+                    let Some(&(state, _, _)) =
+                        slot.states.get(*i as usize % slot.states.len().max(1))
                     else {
                         return;
                     };
@@ -747,6 +755,11 @@ impl<'a> Harness<'a> {
                         "fmi2SetTime out of its modes",
                     );
                     note(!t.is_finite(), "non-finite time");
+                    let start = self.slots[s].start;
+                    note(
+                        t < start - 1e-9 * (1.0 + start.abs()),
+                        "a time before the start time",
+                    );
                     let st = fmu.f::<SetTime>("fmi2SetTime")(c, t);
                     if st == OK {
                         self.slots[s].time = t;
@@ -1135,7 +1148,7 @@ impl<'a> Harness<'a> {
         self.stats.mutated_refused += usize::from(must.is_some() && st == ERROR);
         if st == OK {
             assert!(!state.is_null());
-            self.slots[s].states.push((state, f64::NAN));
+            self.slots[s].states.push((state, f64::NAN, f64::NAN));
         }
     }
 }
