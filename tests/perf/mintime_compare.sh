@@ -5,10 +5,11 @@
 #
 #   bash tests/perf/mintime_compare.sh [REF]          # about 2 minutes per round on 2 cores
 #   FILTER=minimal_command bash tests/perf/mintime_compare.sh REF   # a run-time command's search
+#   THIS_BENCH=1 ...   # run this checkout's benches/mintime.rs in REF too (REF must have its API)
 #
 # REF's sources are built from `git archive` in WORK (default a new temporary directory; its
 # target/release is seeded from this checkout's CARGO_TARGET_DIR when it has none). Prints the
-# criterion median of each bench per round and side.
+# criterion estimate (the middle of its `time:` interval) of each bench per round and side.
 set -euo pipefail
 ref=${1:-main}
 rounds=${ROUNDS:-2}
@@ -20,6 +21,9 @@ work=${WORK:-$(mktemp -d)}
 mkdir -p "$work/src"
 echo "reference: $ref = $(git rev-parse --short "$ref"), this checkout: $(git rev-parse --short HEAD)$(git diff --quiet HEAD || echo ' + changes')"
 git archive "$ref" | tar -x -C "$work/src"
+if [ -n "${THIS_BENCH:-}" ]; then
+    cp fmu-src/planner/benches/mintime.rs "$work/src/fmu-src/planner/benches/mintime.rs"
+fi
 if [ ! -d "$work/target/release" ] && [ -d "$CARGO_TARGET_DIR/release" ]; then
     mkdir -p "$work/target"
     cp -r --reflink=auto "$CARGO_TARGET_DIR/release" "$work/target/"
@@ -27,7 +31,7 @@ fi
 bench() { # $1 label, $2 source root, $3 target dir
     (cd "$2" && CARGO_TARGET_DIR=$3 cargo bench -q -p planner --bench mintime -- "$filter" 2>&1) |
         awk -v side="$1" '/^minimal_(move|command)/ {name = $1}
-            /time:/ {for (i = 1; i <= NF; i++) if ($i == "time:") print side ": " name " median " $(i + 3) " " $(i + 4)}'
+            /time:/ {for (i = 1; i <= NF; i++) if ($i == "time:") print side ": " name " estimate " $(i + 3) " " $(i + 4)}'
 }
 for round in $(seq "$rounds"); do
     echo "round $round (load $(cut -d' ' -f1 /proc/loadavg))"
