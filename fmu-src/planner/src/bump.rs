@@ -240,7 +240,7 @@ impl GevreyBump {
 
     /// `psi(t)` for any real `t` (1 before 0, 0 after `T`): inside, the cumulative panel
     /// integral to `t` (or `T - t`, whichever is nearer) plus one Gauss rule from the panel
-    /// start ([`PendingValue`], the same evaluation [`Self::jet`] interleaves with its series).
+    /// start (`PendingValue`, the same evaluation [`Self::jet`] interleaves with its series).
     pub fn value(&self, t: f64) -> f64 {
         if t <= 0.0 {
             1.0
