@@ -16,11 +16,15 @@
 //! objective never decreases. The start is the vertex of the bounds and the equalities (every
 //! variable not needed by the equalities at the bound its reduced cost points to), which is dual
 //! feasible for any `c`; the finite bounds make that possible. A vertex from an earlier problem
-//! of the same shape can be given as a warm start; it is used when it is still dual feasible.
+//! of the same shape can be given as a warm start; it is used when it is still dual feasible,
+//! and repaired when it is not (rows with negative multipliers replaced by variable bounds,
+//! [`Lp::solve_warm_any`]). A caller that only needs to know whether the optimum is below a
+//! value sets [`Lp::objective_cutoff`]: every vertex is dual feasible, so its objective bounds
+//! the optimum from below.
 //!
 //! `A_W` is factorized afresh at every iteration (`O(n^3)`, `n` is a few tens), so no round-off
 //! accumulates in updates; the cost per iteration is dominated by the `m n` products that find
-//! the most violated row. When the objective stalls for `2 n` iterations (degenerate steps) the
+//! the most violated row (the activities `R x`, swept by columns). When the objective stalls for `2 n` iterations (degenerate steps) the
 //! entering and leaving choices switch to the lowest index (Bland's rule), which cannot cycle.
 
 /// Relative feasibility tolerance: a constraint counts as violated when its distance exceeds
@@ -49,6 +53,17 @@ pub enum LpError {
     #[error("the dual simplex did not finish within {iterations} iterations")]
     IterationLimit {
         /// The cap.
+        iterations: usize,
+    },
+    /// The objective of a (dual feasible) vertex passed [`Lp::objective_cutoff`]: the optimum
+    /// is at least `objective`.
+    #[error("the objective passed the cutoff: the optimum is at least {objective} (iteration {iterations})")]
+    Cutoff {
+        /// The objective reached, a lower bound of the optimum.
+        objective: f64,
+        /// The vertex reached (a dual feasible warm start).
+        active: Vec<Constraint>,
+        /// Iterations taken.
         iterations: usize,
     },
     /// The problem data are inconsistent (lengths, non-finite or crossed bounds).
@@ -97,6 +112,11 @@ pub struct Lp {
     pub eq_rhs: Vec<f64>,
     /// Iteration cap (0: `50 (n + m) + 1000`).
     pub max_iterations: usize,
+    /// Stop with [`LpError::Cutoff`] once the objective passes this value (`None`: solve to
+    /// the optimum). Every vertex of the dual simplex is dual feasible, so its objective is a
+    /// lower bound of the optimum (to the dual slack of a warm start): a caller that only needs
+    /// to know whether the optimum is below a value can stop there.
+    pub objective_cutoff: Option<f64>,
 }
 
 /// An optimal vertex.
@@ -203,6 +223,50 @@ impl Lu {
             y[p] = z[i];
         }
         y
+    }
+}
+
+/// What the search for the entering constraint needs of every row, computed once per solve:
+/// the rows by columns (the activities `R x` as `n` sweeps over `m` contiguous values, which
+/// vectorize, instead of `m` dots of length `n`), `1 / |r_i|` and the excess thresholds
+/// `FEASIBILITY_TOLERANCE (|r_i| + |b|)` of both sides (infinite for a side without a bound).
+struct Pricing {
+    columns: Vec<f64>,
+    inv_norm: Vec<f64>,
+    threshold_hi: Vec<f64>,
+    threshold_lo: Vec<f64>,
+}
+
+impl Pricing {
+    fn new(lp: &Lp, row_norm: &[f64]) -> Pricing {
+        let threshold = |b: f64, norm: f64| {
+            if b.is_finite() {
+                FEASIBILITY_TOLERANCE * (norm + b.abs())
+            } else {
+                f64::INFINITY
+            }
+        };
+        let (m, n) = (lp.row_count(), lp.n);
+        let mut columns = vec![0.0; m * n];
+        for (i, row) in lp.rows.chunks_exact(n).enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                columns[j * m + i] = *v;
+            }
+        }
+        Pricing {
+            columns,
+            inv_norm: row_norm.iter().map(|v| 1.0 / v).collect(),
+            threshold_hi: row_norm
+                .iter()
+                .zip(&lp.row_hi)
+                .map(|(&n, &b)| threshold(b, n))
+                .collect(),
+            threshold_lo: row_norm
+                .iter()
+                .zip(&lp.row_lo)
+                .map(|(&n, &b)| threshold(b, n))
+                .collect(),
+        }
     }
 }
 
@@ -322,8 +386,9 @@ impl Lp {
             if norm == 0.0 {
                 return None;
             }
-            row.iter_mut().for_each(|v| *v /= norm);
-            b[w] /= norm;
+            let inv = 1.0 / norm;
+            row.iter_mut().for_each(|v| *v *= inv);
+            b[w] *= inv;
         }
         Lu::new(n, a).map(|lu| (lu, b))
     }
@@ -446,6 +511,8 @@ impl Lp {
         let mut best_objective = f64::NEG_INFINITY;
         let mut stalled = 0usize;
         let row_norm = self.row_norms();
+        let pricing = Pricing::new(self, &row_norm);
+        let mut activity = vec![0.0; m];
         let mut restarted = false;
         for iteration in 0..cap {
             let (lu, b) = match self.factor(&active) {
@@ -465,6 +532,13 @@ impl Lp {
             let x = lu.solve(&b);
             let lambda = self.multipliers(&lu);
             let objective: f64 = self.cost.iter().zip(&x).map(|(c, v)| c * v).sum();
+            if self.objective_cutoff.is_some_and(|c| objective > c) {
+                return Err(LpError::Cutoff {
+                    objective,
+                    active,
+                    iterations: iteration,
+                });
+            }
             if objective > best_objective + 1e-14 * (1.0 + objective.abs()) {
                 best_objective = objective;
                 stalled = 0;
@@ -472,7 +546,7 @@ impl Lp {
                 stalled += 1;
             }
             let bland = stalled > 2 * n;
-            let enter = self.entering(&x, &row_norm, bland);
+            let enter = self.entering(&x, &pricing, &mut activity, bland);
             let Some(entering) = enter else {
                 return Ok(LpSolution {
                     x,
@@ -503,16 +577,83 @@ impl Lp {
         candidates: &[&[Constraint]],
         dual_slack: f64,
     ) -> Result<(Vec<Constraint>, bool), LpError> {
+        let mut regular: Option<&[Constraint]> = None;
         for w in candidates {
             if self.valid_warm(w) {
                 if let Some((lu, _)) = self.factor(w) {
                     if self.dual_feasible(w, &self.multipliers(&lu), dual_slack) {
                         return Ok((w.to_vec(), true));
                     }
+                    regular = regular.or(Some(w));
                 }
             }
         }
+        if let Some(repaired) = regular.and_then(|w| self.repair(w, dual_slack)) {
+            return Ok((repaired, true));
+        }
         Ok((self.cold_start()?, false))
+    }
+
+    /// A dual feasible vertex near the regular vertex `w` that is not dual feasible: bounds of
+    /// the variables take the place of the rows with negative multipliers, one at a time
+    /// (the most negative first; the variable whose bound keeps the active set best
+    /// conditioned, the largest entry of the direction along which only that row moves), and
+    /// every bound with a negative multiplier is turned to its other side, which only changes
+    /// that multiplier's sign. With every row replaced this would be a cold start, which is
+    /// dual feasible for any cost; it usually takes a few replacements. `None` when no
+    /// variable is left to bound or the active set becomes singular.
+    fn repair(&self, w: &[Constraint], dual_slack: f64) -> Option<Vec<Constraint>> {
+        let n = self.n;
+        let mut active = w.to_vec();
+        let mut e = vec![0.0; n];
+        for _ in 0..=n {
+            let (lu, _) = self.factor(&active)?;
+            let mut lambda = self.multipliers(&lu);
+            for (c, l) in active.iter_mut().zip(lambda.iter_mut()) {
+                if *l < 0.0 {
+                    let flipped = match *c {
+                        Constraint::VarLower(j) => Constraint::VarUpper(j),
+                        Constraint::VarUpper(j) => Constraint::VarLower(j),
+                        other => other,
+                    };
+                    if flipped != *c {
+                        *c = flipped;
+                        *l = -*l;
+                    }
+                }
+            }
+            if self.dual_feasible(&active, &lambda, dual_slack) {
+                return Some(active);
+            }
+            let (p, _) = active
+                .iter()
+                .zip(&lambda)
+                .enumerate()
+                .filter(|(_, (c, _))| {
+                    matches!(c, Constraint::RowUpper(_) | Constraint::RowLower(_))
+                })
+                .min_by(|a, b| a.1 .1.total_cmp(b.1 .1))?;
+            e.fill(0.0);
+            e[p] = 1.0;
+            let d = lu.solve(&e);
+            let bounded = |j: usize| {
+                active.iter().any(
+                    |c| matches!(c, Constraint::VarLower(k) | Constraint::VarUpper(k) if *k == j),
+                )
+            };
+            let (j, dj) = d
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| !bounded(*j))
+                .map(|(j, v)| (j, v.abs()))
+                .max_by(|a, b| a.1.total_cmp(&b.1))?;
+            let dmax = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if dj.is_nan() || dj <= PIVOT_TOLERANCE * dmax {
+                return None;
+            }
+            active[p] = Constraint::VarLower(j);
+        }
+        None
     }
 
     /// Euclidean norm of every row (1 for a zero row), for the scaled violations.
@@ -528,9 +669,16 @@ impl Lp {
         row_norm
     }
 
-    /// The entering constraint at the point `x`: the most violated (scaled by `row_norm`), or
-    /// under Bland's rule the violated one of lowest key; `None` if `x` is feasible.
-    fn entering(&self, x: &[f64], row_norm: &[f64], bland: bool) -> Option<Constraint> {
+    /// The entering constraint at the point `x`: the most violated (scaled by the row norms of
+    /// `pricing`), or under Bland's rule the violated one of lowest key; `None` if `x` is
+    /// feasible.
+    fn entering(
+        &self,
+        x: &[f64],
+        pricing: &Pricing,
+        activity: &mut [f64],
+        bland: bool,
+    ) -> Option<Constraint> {
         let (m, k_eq) = (self.row_count(), self.equality_count());
         let key = |c: Constraint| match c {
             Constraint::Equality(k) => k,
@@ -539,10 +687,14 @@ impl Lp {
             Constraint::VarUpper(j) => k_eq + 2 * m + 2 * j,
             Constraint::VarLower(j) => k_eq + 2 * m + 2 * j + 1,
         };
-        // Entering constraint: the most violated (or, under Bland, the lowest key).
+        // Entering constraint: the most violated (or, under Bland, the lowest key). A
+        // constraint is violated when its excess `a^T x - b` passes its threshold, the
+        // feasibility tolerance times `|a| + |b|` (a distance of `FEASIBILITY_TOLERANCE (1 +
+        // |b| / |a|)`); the excess is scaled to a distance only then.
         let mut enter: Option<(Constraint, f64)> = None;
-        let mut consider = |c: Constraint, dist: f64, b: f64, norm: f64| {
-            if dist > FEASIBILITY_TOLERANCE * (1.0 + b.abs() / norm) {
+        let mut consider = |c: Constraint, excess: f64, threshold: f64, inv_norm: f64| {
+            if excess > threshold {
+                let dist = excess * inv_norm;
                 let better = match enter {
                     None => true,
                     Some((e, d)) => {
@@ -559,36 +711,40 @@ impl Lp {
             }
         };
         for (j, xj) in x.iter().enumerate() {
+            let (u, l) = (self.upper[j], self.lower[j]);
             consider(
                 Constraint::VarUpper(j),
-                xj - self.upper[j],
-                self.upper[j],
+                xj - u,
+                FEASIBILITY_TOLERANCE * (1.0 + u.abs()),
                 1.0,
             );
             consider(
                 Constraint::VarLower(j),
-                self.lower[j] - xj,
-                self.lower[j],
+                l - xj,
+                FEASIBILITY_TOLERANCE * (1.0 + l.abs()),
                 1.0,
             );
         }
-        for (i, &norm) in row_norm.iter().enumerate().take(m) {
-            let v = crate::mintime::dot(self.row(i), x);
-            if self.row_hi[i].is_finite() {
-                consider(
-                    Constraint::RowUpper(i),
-                    (v - self.row_hi[i]) / norm,
-                    self.row_hi[i],
-                    norm,
-                );
+        let activity = &mut activity[..m];
+        activity.fill(0.0);
+        if m > 0 {
+            for (column, xj) in pricing.columns.chunks_exact(m).zip(x) {
+                for (a, r) in activity.iter_mut().zip(column) {
+                    *a += r * xj;
+                }
             }
-            if self.row_lo[i].is_finite() {
-                consider(
-                    Constraint::RowLower(i),
-                    (self.row_lo[i] - v) / norm,
-                    self.row_lo[i],
-                    norm,
-                );
+        }
+        let sides = self.row_hi.iter().zip(&self.row_lo);
+        let thresholds = pricing.threshold_hi.iter().zip(&pricing.threshold_lo);
+        for (i, ((&v, (&hi, &lo)), (&t_hi, &t_lo))) in
+            activity.iter().zip(sides).zip(thresholds).enumerate()
+        {
+            // Infinite sides have infinite thresholds: never violated.
+            if v - hi > t_hi {
+                consider(Constraint::RowUpper(i), v - hi, t_hi, pricing.inv_norm[i]);
+            }
+            if lo - v > t_lo {
+                consider(Constraint::RowLower(i), lo - v, t_lo, pricing.inv_norm[i]);
             }
         }
         enter.map(|(c, _)| c)
@@ -665,6 +821,103 @@ impl Lp {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The minimax fit `min s: |sum_j w_j (c x_i)^j - y_i| <= s` of `y = shift + sin(3 x)` at
+    /// 60 points of `[-1, 1]` by a polynomial of degree 5 in `c x` (`w`, then `s`; `c` =
+    /// `stretch`), with the weights normalized `w_0 + w_1 = 1 + shift` (the shape of the
+    /// minimal-time programs: many rows, one equality, one cost, rows that change with a
+    /// parameter like theirs with the duration).
+    fn minimax(shift: f64, stretch: f64) -> Lp {
+        let (deg, points) = (5, 60);
+        let n = deg + 2;
+        let mut lp = Lp {
+            n,
+            cost: (0..n).map(|j| if j == n - 1 { 1.0 } else { 0.0 }).collect(),
+            lower: (0..n)
+                .map(|j| if j == n - 1 { 0.0 } else { -1e3 })
+                .collect(),
+            upper: vec![1e3; n],
+            eq: (0..n).map(|j| if j < 2 { 1.0 } else { 0.0 }).collect(),
+            eq_rhs: vec![1.0 + shift],
+            ..Lp::default()
+        };
+        for i in 0..points {
+            let x = -1.0 + 2.0 * i as f64 / (points - 1) as f64;
+            let y = shift + (3.0 * x).sin();
+            for sign in [1.0, -1.0] {
+                lp.rows
+                    .extend((0..=deg).map(|j| sign * (stretch * x).powi(j as i32)));
+                lp.rows.push(-1.0);
+                lp.row_lo.push(f64::NEG_INFINITY);
+                lp.row_hi.push(sign * y);
+            }
+        }
+        lp
+    }
+
+    #[test]
+    fn a_cutoff_stops_at_a_lower_bound_of_the_optimum() {
+        let lp = minimax(0.0, 1.0);
+        let best = lp.solve().unwrap();
+        for fraction in [0.3, 0.7, 0.99] {
+            let cut = Lp {
+                objective_cutoff: Some(fraction * best.objective),
+                ..lp.clone()
+            };
+            match cut.solve() {
+                Err(LpError::Cutoff {
+                    objective,
+                    active,
+                    iterations,
+                }) => {
+                    assert!(objective > fraction * best.objective);
+                    assert!(objective <= best.objective * (1.0 + 1e-12));
+                    assert!(iterations <= best.iterations);
+                    // The vertex reached is a warm start to the same optimum.
+                    let again = lp.solve_from(Some(&active)).unwrap();
+                    assert!(again.warm);
+                    assert!((again.objective - best.objective).abs() <= 1e-12 * best.objective);
+                }
+                other => panic!("cutoff {fraction}: {other:?}"),
+            }
+        }
+        // Above the optimum the cutoff is never reached.
+        let above = Lp {
+            objective_cutoff: Some(1.01 * best.objective),
+            ..lp.clone()
+        };
+        assert_eq!(above.solve().unwrap().objective, best.objective);
+    }
+
+    /// Warm starts from the optimal vertices of neighbouring programs, dual feasible or not
+    /// (then repaired, [`Lp::repair`]), reach the cold start's optimum.
+    #[test]
+    fn warm_starts_from_neighbouring_programs_reach_the_optimum() {
+        let mut repaired = 0;
+        for k in 0..12 {
+            let shift = 0.05 * k as f64;
+            let stretch = 0.6 + 0.07 * k as f64;
+            let lp = minimax(shift, stretch);
+            let cold = lp.solve().unwrap();
+            for other in [0.5, 1.0, 1.5] {
+                let vertex = minimax(0.1, other).solve().unwrap().active;
+                let warm = lp.solve_from(Some(&vertex)).unwrap();
+                let (lu, _) = lp.factor(&vertex).unwrap();
+                if !lp.dual_feasible(&vertex, &lp.multipliers(&lu), OPTIMALITY_TOLERANCE) {
+                    assert!(warm.warm);
+                    repaired += 1;
+                }
+                assert!(
+                    (warm.objective - cold.objective).abs() <= 1e-12 * cold.objective,
+                    "shift {shift} from {other}: {} vs {}",
+                    warm.objective,
+                    cold.objective
+                );
+            }
+        }
+        println!("{repaired} of 36 warm starts repaired");
+        assert!(repaired > 0, "no warm start needed the repair");
+    }
 
     #[test]
     fn lu_solves_both_ways() {
