@@ -41,6 +41,7 @@ use crate::error::PlanError;
 use crate::jet::Jet;
 use crate::limits::{DriveLimits, Limit, LimitError, Peak, Peaks};
 use crate::mintime::{Base, MoveRequest, TimeOptimizer, LIMIT_TOLERANCE};
+use crate::motion_table::MotionTable;
 use crate::plan::{PlanSample, Planner, MAX_TIME, SERIES_TOLERANCE};
 use crate::shape::{transition_jet_in_time, TransitionBasis};
 use crate::shaper::{Shaper, MAX_DERIVATIVES};
@@ -589,7 +590,7 @@ impl MoveChain {
             CartInput::Series => (&gf[..=n], gf.get(n + 1).copied()),
             CartInput::FlatOutput => (&[1.0][..], None),
         };
-        let base = |tau: f64, out: &mut [f64; 6]| match m.input {
+        let exact = |tau: f64, out: &mut [f64; 6]| match m.input {
             CartInput::Series => {
                 self.input_derivatives(tau, out);
             }
@@ -598,6 +599,18 @@ impl MoveChain {
         // At rest from `t` on: the move from rest (the optimizer's symmetric program when no
         // travel is limited, about a tenth of the work of a running base's).
         let rest = self.rests_from(t).then_some(from);
+        // Otherwise the running motion until it rests, interpolated: the search evaluates it
+        // at every grid point of every trial ([`crate::motion_table`]).
+        let table = match rest {
+            Some(_) => None,
+            None => self
+                .rest_time(t)
+                .and_then(|end| MotionTable::new(exact, t, end)),
+        };
+        let base = |tau: f64, out: &mut [f64; 6]| match &table {
+            Some(table) => table.eval(tau, out),
+            None => exact(tau, out),
+        };
         let req = MoveRequest {
             start: t,
             amplitude,
@@ -619,6 +632,27 @@ impl MoveChain {
             duration: mv.shape.duration,
             weights: mv.shape.weights,
         })
+    }
+
+    /// The first time from which the chain rests ([`Self::rests_from`]), after `t` (s): the
+    /// latest end of the planner's move and the held steps, raised by the few ulps that the
+    /// ends' rounding may need; `None` if it does not rest (a `yT` that is not constant).
+    fn rest_time(&self, t: f64) -> Option<f64> {
+        let cfg = self.planner.config();
+        let mut end = self
+            .state
+            .steps
+            .iter()
+            .map(|s| s.end() + self.lag())
+            .fold(cfg.t0 + cfg.duration, f64::max)
+            .max(t);
+        for _ in 0..8 {
+            if self.rests_from(end) {
+                return Some(end);
+            }
+            end = end.next_up();
+        }
+        None
     }
 
     /// Whether the flat output is the constant [`Self::final_target`] from `t` (s) on: the

@@ -18,6 +18,7 @@
 //! - [`shape`]: transition shapes with free weights (a Gevrey bump times Legendre polynomials).
 //! - [`lp`]: a dense dual simplex for linear programs with few variables and many rows.
 //! - [`mintime`]: the shortest move within the limits, exactly at rest.
+//! - [`motion_table`]: a running motion interpolated until it rests (a command's search).
 //! - [`timing`]: fixed or minimal timing of a planner configuration under drive limits.
 //! - [`shaper`]: ZV / ZVD input shapers (the comparison the minimal-time moves are judged by).
 //! - [`unit_table`]: the planned outputs of a unit step, interpolated (the fast evaluation).
@@ -36,6 +37,7 @@ pub mod jet;
 pub mod limits;
 pub mod lp;
 pub mod mintime;
+pub mod motion_table;
 pub mod plan;
 pub mod profile;
 mod program;
@@ -56,6 +58,7 @@ pub use genfun::GeneratingFunctions;
 pub use jet::Jet;
 pub use limits::{DriveLimits, Exceeded, Limit, LimitError, LimitReport, MoveEnd, Peak, Peaks};
 pub use mintime::{Base, MinimalMove, MoveRequest, OptimizerSettings, TimeOptimizer};
+pub use motion_table::MotionTable;
 pub use plan::{Horizon, PlanSample, PlannedState, Planner, PlannerConfig, SeriesTail};
 pub use profile::BeamProfile;
 pub use shape::{BasisConfig, Move, Transition, TransitionBasis};

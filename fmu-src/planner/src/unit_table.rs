@@ -129,6 +129,24 @@ fn exact_unit(planner: &Planner, tau: f64) -> [f64; QUANTITIES] {
     outputs_of(planner, &(-planner.bump().jet(tau, order) + 1.0))
 }
 
+/// `sum_k rows[k] T_k(xi)` for every quantity at once (Clenshaw's recurrence; `rows` not
+/// empty): the value of one piece of a piecewise Chebyshev table (also
+/// [`crate::motion_table`]'s).
+#[inline]
+pub(crate) fn clenshaw<const Q: usize>(rows: &[[f64; Q]], xi: f64) -> [f64; Q] {
+    let two_xi = xi + xi;
+    let mut b1 = [0.0; Q];
+    let mut b2 = [0.0; Q];
+    for row in rows[1..].iter().rev() {
+        for q in 0..Q {
+            let b0 = row[q] + two_xi * b1[q] - b2[q];
+            b2[q] = b1[q];
+            b1[q] = b0;
+        }
+    }
+    std::array::from_fn(|q| rows[0][q] + xi * b1[q] - b2[q])
+}
+
 impl UnitTable {
     /// The table of `planner`'s unit step with the piece count chosen as in the module
     /// documentation; `None` when [`MAX_PIECES`] pieces do not converge, a value is not finite,
@@ -283,21 +301,6 @@ impl UnitTable {
         let i = (x as usize).min(self.pieces - 1);
         let xi = 2.0 * (x - i as f64) - 1.0;
         let m = self.degree + 1;
-        let rows = &self.coeffs[i * m..(i + 1) * m];
-        let two_xi = xi + xi;
-        let mut b1 = [0.0; QUANTITIES];
-        let mut b2 = [0.0; QUANTITIES];
-        for row in rows[1..].iter().rev() {
-            for q in 0..QUANTITIES {
-                let b0 = row[q] + two_xi * b1[q] - b2[q];
-                b2[q] = b1[q];
-                b1[q] = b0;
-            }
-        }
-        let mut out = [0.0; QUANTITIES];
-        for q in 0..QUANTITIES {
-            out[q] = rows[0][q] + xi * b1[q] - b2[q];
-        }
-        out
+        clenshaw(&self.coeffs[i * m..(i + 1) * m], xi)
     }
 }

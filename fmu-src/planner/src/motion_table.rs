@@ -1,0 +1,209 @@
+//! A piecewise Chebyshev interpolant of a running cart motion `f, f', ..., f^(5)` over the time
+//! until it rests, for the minimal-time search of a run-time command ([`crate::chain`]).
+//!
+//! The search of a command's move on a running plan ([`crate::mintime`], [`crate::Base::Motion`])
+//! evaluates the running motion at every grid point of every trial duration: about 12,000 to
+//! 14,000 evaluations per command, each an exact jet of order `2N + 5` of every running move
+//! (about 4 us for the paper's beam). The motion is smooth on `[t1, t_rest]` and constant
+//! after `t_rest`, so the search gets it from this table instead: [`MIN_PIECES`] pieces of
+//! equal width on `[t1, t_rest]`, on each the Chebyshev interpolant of degree [`DEGREE`] of
+//! every derivative at the Chebyshev points of the first kind (the construction of
+//! [`crate::unit_table`]); a piece whose last two coefficients of some derivative exceed
+//! [`TAIL_TOLERANCE`] times that derivative's largest magnitude at the nodes is bisected, at
+//! most [`MAX_BISECTIONS`] times (the running moves' ends, where every derivative of a Gevrey
+//! transition vanishes, are where pieces are halved). A table that does not converge is not
+//! used (the search takes the exact motion).
+//!
+//! The table's errors are far below what the search resolves: the limits hold to
+//! [`crate::mintime::LIMIT_TOLERANCE`] (`1e-9`) of each limit, the table is within about
+//! `TAIL_TOLERANCE` (`1e-12`) of each derivative's peak, and the running motion meets the
+//! limits itself, so its peaks are at most the limits. `tests/motion_table.rs` measures it
+//! against the exact motion: with two minimal moves running, 2.2e-15 (`f`) to 2.2e-13
+//! (`f^(5)`) of each derivative's peak at 20,000 times, from 28 leaves and 1,153 exact
+//! evaluations.
+
+use std::f64::consts::PI;
+
+/// The derivatives held: `f, f', ..., f^(5)`.
+pub const DERIVATIVES: usize = 6;
+
+/// Degree of every piece's interpolant.
+pub const DEGREE: usize = 23;
+
+/// Pieces of equal width before bisection.
+pub const MIN_PIECES: usize = 8;
+
+/// Most bisections of a piece (down to `1 / (MIN_PIECES 2^MAX_BISECTIONS)` of the interval).
+pub const MAX_BISECTIONS: usize = 8;
+
+/// Most exact evaluations of one table (a motion that needs more is not tabled: about a third
+/// of what the search's evaluations would cost).
+pub const MAX_EVALUATIONS: usize = 4000;
+
+/// Largest accepted magnitude of a piece's last two coefficients, relative to the
+/// derivative's largest magnitude at the nodes.
+pub const TAIL_TOLERANCE: f64 = 1e-12;
+
+/// The running motion on `[start, rest_from]`, constant after (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct MotionTable {
+    start: f64,
+    rest_from: f64,
+    /// `MIN_PIECES / (rest_from - start)`, 1/s.
+    scale: f64,
+    /// The leaves of piece `i`: `first_leaf[i] .. first_leaf[i + 1]`.
+    first_leaf: Vec<usize>,
+    /// Each leaf's left end and `2 / width`, in units of a piece.
+    leaves: Vec<(f64, f64)>,
+    /// `DEGREE + 1` coefficient rows per leaf.
+    coeffs: Vec<[f64; DERIVATIVES]>,
+    /// The motion at `rest_from` (and after).
+    rest: [f64; DERIVATIVES],
+    /// Exact evaluations the table took.
+    evaluations: usize,
+}
+
+impl MotionTable {
+    /// The table of `exact` (which fills `f .. f^(5)` at a time) on `[start, rest_from]`, s,
+    /// with the motion `exact(rest_from)` from `rest_from` on; `None` when the interval is
+    /// empty or not finite, a value is not finite, or a piece does not converge within
+    /// [`MAX_BISECTIONS`] and [`MAX_EVALUATIONS`].
+    pub fn new(
+        exact: impl Fn(f64, &mut [f64; DERIVATIVES]),
+        start: f64,
+        rest_from: f64,
+    ) -> Option<MotionTable> {
+        let length = rest_from - start;
+        if !(start.is_finite() && length.is_finite() && length > 0.0) {
+            return None;
+        }
+        let m = DEGREE + 1;
+        let pieces = MIN_PIECES;
+        let width = length / pieces as f64;
+        let nodes: Vec<f64> = (0..m)
+            .map(|j| (PI * (j as f64 + 0.5) / m as f64).cos())
+            .collect();
+        // cos(pi k (j + 1/2) / m) = cos(pi (2j + 1) k / (2m)): a table of cos(pi i / (2m)).
+        let cosines: Vec<f64> = (0..4 * m)
+            .map(|i| (PI * i as f64 / (2 * m) as f64).cos())
+            .collect();
+        let values_on = |a: f64, w: f64, out: &mut [[f64; DERIVATIVES]]| -> bool {
+            for (o, x) in out.iter_mut().zip(&nodes) {
+                exact(start + (a + 0.5 * (1.0 + x) * w) * width, o);
+            }
+            out.iter().flatten().all(|v| v.is_finite())
+        };
+        // The nodes of the equal pieces first: the peaks the tails are measured against.
+        let mut values = vec![[0.0; DERIVATIVES]; pieces * m];
+        for (i, piece) in values.chunks_exact_mut(m).enumerate() {
+            if !values_on(i as f64, 1.0, piece) {
+                return None;
+            }
+        }
+        let mut evaluations = pieces * m;
+        let mut peak = [0.0f64; DERIVATIVES];
+        for v in &values {
+            for (p, q) in peak.iter_mut().zip(v) {
+                *p = p.max(q.abs());
+            }
+        }
+        let coefficients = |piece: &[[f64; DERIVATIVES]], rows: &mut [[f64; DERIVATIVES]]| {
+            for (k, row) in rows.iter_mut().enumerate() {
+                *row = [0.0; DERIVATIVES];
+                let w = if k == 0 { 1.0 } else { 2.0 } / m as f64;
+                for (j, v) in piece.iter().enumerate() {
+                    let c = cosines[((2 * j + 1) * k) % (4 * m)];
+                    for (r, q) in row.iter_mut().zip(v) {
+                        *r += w * c * q;
+                    }
+                }
+            }
+        };
+        let tail = |rows: &[[f64; DERIVATIVES]]| -> bool {
+            rows[m - 2..].iter().all(|row| {
+                row.iter()
+                    .zip(&peak)
+                    .all(|(c, p)| c.abs() <= TAIL_TOLERANCE * p)
+            })
+        };
+        let mut first_leaf = Vec::with_capacity(pieces + 1);
+        let mut leaves = Vec::with_capacity(2 * pieces);
+        let mut coeffs = Vec::with_capacity(2 * pieces * m);
+        let mut rows = vec![[0.0; DERIVATIVES]; m];
+        let mut half = vec![[0.0; DERIVATIVES]; m];
+        for i in 0..pieces {
+            first_leaf.push(leaves.len());
+            // Depth first, left half first, so the leaves come out in order; at most
+            // MAX_BISECTIONS + 1 intervals wait.
+            let mut stack = vec![(i as f64, 1.0, 0usize)];
+            while let Some((a, w, depth)) = stack.pop() {
+                let piece: &[[f64; DERIVATIVES]] = if depth == 0 {
+                    &values[i * m..(i + 1) * m]
+                } else {
+                    if !values_on(a, w, &mut half) {
+                        return None;
+                    }
+                    evaluations += m;
+                    &half
+                };
+                coefficients(piece, &mut rows);
+                if !tail(&rows) {
+                    if depth == MAX_BISECTIONS || evaluations + 2 * m > MAX_EVALUATIONS {
+                        return None;
+                    }
+                    stack.push((a + 0.5 * w, 0.5 * w, depth + 1));
+                    stack.push((a, 0.5 * w, depth + 1));
+                    continue;
+                }
+                leaves.push((a, 2.0 / w));
+                coeffs.extend_from_slice(&rows);
+            }
+        }
+        first_leaf.push(leaves.len());
+        let mut rest = [0.0; DERIVATIVES];
+        exact(rest_from, &mut rest);
+        evaluations += 1;
+        if !rest.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        Some(MotionTable {
+            start,
+            rest_from,
+            scale: pieces as f64 / length,
+            first_leaf,
+            leaves,
+            coeffs,
+            rest,
+            evaluations,
+        })
+    }
+
+    /// Number of leaves (pieces after bisection).
+    pub fn leaves(&self) -> usize {
+        self.leaves.len()
+    }
+
+    /// Exact evaluations the table took.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+
+    /// `f .. f^(5)` at `t` (s): interpolated on `[start, rest_from)`, the motion at `rest_from`
+    /// from there on; `t` before `start` is clamped to it.
+    pub fn eval(&self, t: f64, out: &mut [f64; DERIVATIVES]) {
+        if t >= self.rest_from {
+            *out = self.rest;
+            return;
+        }
+        let x = ((t - self.start) * self.scale).clamp(0.0, MIN_PIECES as f64);
+        let i = (x as usize).min(MIN_PIECES - 1);
+        let (mut l, last) = (self.first_leaf[i], self.first_leaf[i + 1] - 1);
+        while l < last && self.leaves[l + 1].0 <= x {
+            l += 1;
+        }
+        let (left, two_over_width) = self.leaves[l];
+        let xi = (x - left) * two_over_width - 1.0;
+        let m = DEGREE + 1;
+        *out = crate::unit_table::clenshaw(&self.coeffs[l * m..(l + 1) * m], xi);
+    }
+}
