@@ -17,7 +17,8 @@
 //! move last, with bisection steps whenever the bracket does not halve in two steps) to
 //! [`OptimizerSettings::tolerance`], each linear program warm-started from the feasible end's
 //! vertex or, when that is not dual feasible at the new `T`, from one of the
-//! [`RECENT_VERTICES`] latest optimal vertices (cold otherwise). The search runs first on a
+//! [`RECENT_VERTICES`] latest optimal vertices (else the first of them that is regular,
+//! repaired to dual feasibility by the solver; cold otherwise). The search runs first on a
 //! coarse subset of the grid ([`OptimizerSettings::coarse_points`]): fewer rows give a lower
 //! bound on the duration and a dual feasible start for the full grid, whose points then enter
 //! like the refinement's below.
@@ -47,6 +48,12 @@
 //! bracket). Finally the first omitted series term `c_{N+1} y^(2N+2+k)` must stay below
 //! [`SERIES_LIMIT_RATIO`] of `L_k` (k = 1, 2, 3) on the grid, else `N` is raised (up to
 //! [`MAX_TERMS`]) or the move lengthened.
+//!
+//! A move on a running plan ([`Base::Motion`], a run-time command) stops every program whose
+//! dual simplex objective, a lower bound of its optimum, passes [`RUNNING_PLAN_CUTOFF`] (an
+//! infeasible trial), caps its iterations at [`RUNNING_PLAN_ITERATIONS`], and lengthens a move
+//! for the series by stretching its weights (the omitted term then scales exactly like
+//! `T^-(2N+2+k)`) before it tries programs at longer durations.
 
 use crate::bump::MAX_DURATION;
 use crate::error::PlanError;
@@ -724,6 +731,12 @@ struct Search<'a, 'r> {
 /// optimum, never beyond a limit (the accepted duration is always a solved program's).
 pub const RUNNING_PLAN_ITERATIONS: usize = 1000;
 
+/// Objective cutoff of a program of a move on a running plan: a dual simplex vertex whose
+/// objective passes it proves the trial infeasible (its `s` is at least that), so the program
+/// stops there. Above 1 by a margin, so that the trials near the shortest duration, whose peak
+/// ratios steer the search, are solved to the optimum.
+pub const RUNNING_PLAN_CUTOFF: f64 = 1.25;
+
 impl Search<'_, '_> {
     /// A move on a running plan ([`Base::Motion`], a run-time command): its programs stop at
     /// [`RUNNING_PLAN_ITERATIONS`] and a stalled one counts as infeasible, without a cold
@@ -862,6 +875,12 @@ impl Search<'_, '_> {
     ) -> Result<(Trial, f64), LimitError> {
         // Series convergence at the accepted duration; lengthen if needed.
         let mut ratio = self.series_ratio(&hi);
+        if ratio > SERIES_LIMIT_RATIO && self.on_running_plan() {
+            if let Some(stretched) = self.stretched(&hi, n_terms)? {
+                let r = self.series_ratio(&stretched);
+                return Ok((stretched, r));
+            }
+        }
         let mut tries = 0;
         while ratio > SERIES_LIMIT_RATIO {
             tries += 1;
@@ -892,6 +911,85 @@ impl Search<'_, '_> {
             ratio = self.series_ratio(&hi);
         }
         Ok((hi, ratio))
+    }
+
+    /// On a running plan, the accepted move `hi` stretched with its weights to the duration at
+    /// which its first omitted series term meets [`SERIES_LIMIT_RATIO`]: with fixed weights
+    /// the term `A c_{N+1} Phi^(m)(xi) / T^m` (`m = 2N + 2 + k`) scales exactly like `T^-m`,
+    /// so that duration is `T max_k (ratio_k / SERIES_LIMIT_RATIO)^(1/m_k)` (0.1 % more). The
+    /// stretched move is a candidate, not a program's optimum: it is taken if its peak ratio,
+    /// on the grid and the extrema between its points ([`Self::refine`]), is within 1 (the
+    /// limits hold; the duration is the series', no longer the limits'); `None` otherwise, and
+    /// the move is lengthened by programs. The limits are rarely binding there (the stretched
+    /// move is slower), and a program at the new duration costs hundreds of iterations from a
+    /// distant vertex.
+    fn stretched(&mut self, hi: &Trial, n_terms: usize) -> Result<Option<Trial>, LimitError> {
+        let ratios = self.series_ratios(hi);
+        let mut factor = 1.0f64;
+        for (k, r) in ratios.iter().enumerate() {
+            let m = (2 * n_terms + 3 + k) as f64;
+            if *r > SERIES_LIMIT_RATIO {
+                factor = factor.max((r / SERIES_LIMIT_RATIO).powf(1.0 / m));
+            }
+        }
+        let big_t = hi.big_t * factor * 1.001;
+        if !(big_t.is_finite() && big_t <= MAX_DURATION) {
+            return Ok(None);
+        }
+        let mut trial = Trial {
+            big_t,
+            s: f64::INFINITY,
+            weights: hi.weights.clone(),
+            active: hi.active.clone(),
+        };
+        trial.s = self.peak_ratio(&trial);
+        if trial.s > 1.0 {
+            return Ok(None);
+        }
+        if self.refine(&trial)? > 0 {
+            trial.s = self.peak_ratio(&trial);
+            if trial.s > 1.0 {
+                return Ok(None);
+            }
+        }
+        // The points the refinement added may show a larger series term than the grid's.
+        if self.series_ratio(&trial) > SERIES_LIMIT_RATIO {
+            return Ok(None);
+        }
+        Ok(Some(trial))
+    }
+
+    /// The peak ratio `s` of a trial's own weights at its duration: the largest of the rate
+    /// rows of the program ([`Self::assemble`]) and its floor; infinite if a travel row or the
+    /// program's data are violated or not finite.
+    fn peak_ratio(&self, trial: &Trial) -> f64 {
+        let (lp, floor) = self.assemble(trial.big_t);
+        let n = lp.n;
+        let x: Vec<f64> = self
+            .vars
+            .iter()
+            .map(|&j| trial.weights[j])
+            .chain([0.0])
+            .collect();
+        let mut s = floor;
+        for (i, row) in lp.rows.chunks_exact(n).enumerate() {
+            let v = dot(row, &x);
+            let (lo, hi) = (lp.row_lo[i], lp.row_hi[i]);
+            if row[n - 1] == 0.0 {
+                // A travel row (no `s`): within its bounds or infeasible.
+                if !(v >= lo - 1e-12 * lo.abs().max(1.0) && v <= hi + 1e-12 * hi.abs().max(1.0)) {
+                    return f64::INFINITY;
+                }
+                continue;
+            }
+            // A rate row `r^T a - s <= b`: `s >= r^T a - b`.
+            s = s.max(v - hi);
+        }
+        if s.is_finite() {
+            s
+        } else {
+            f64::INFINITY
+        }
     }
 
     fn time(&self, xi: f64, big_t: f64) -> f64 {
@@ -1006,6 +1104,7 @@ impl Search<'_, '_> {
             } else {
                 LP_ITERATIONS
             },
+            objective_cutoff: self.on_running_plan().then_some(RUNNING_PLAN_CUTOFF),
             ..Lp::default()
         };
         let travel = l.has_travel();
@@ -1130,6 +1229,20 @@ impl Search<'_, '_> {
                     s: sol.objective,
                     weights,
                     active: sol.active,
+                })
+            }
+            // A lower bound of `s` above the cutoff: an infeasible trial, with the bound as its
+            // peak ratio and the vertex reached as a warm start.
+            Err(LpError::Cutoff {
+                objective,
+                active,
+                iterations,
+            }) => {
+                self.lp_iterations += iterations;
+                Ok(Trial {
+                    s: objective,
+                    active,
+                    ..self.failed(big_t)
                 })
             }
             Err(LpError::Infeasible { iteration, .. }) => {
