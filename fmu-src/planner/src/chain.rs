@@ -603,9 +603,14 @@ impl MoveChain {
         // at every grid point of every trial ([`crate::motion_table`]).
         let table = match rest {
             Some(_) => None,
-            None => self
-                .rest_time(t)
-                .and_then(|end| MotionTable::new(exact, t, end)),
+            None => self.rest_time(t).and_then(|end| {
+                let cfg = self.planner.config();
+                let lag = self.lag();
+                let breaks: Vec<f64> = std::iter::once(cfg.t0 + cfg.duration)
+                    .chain(self.state.steps.iter().map(|s| s.end() + lag))
+                    .collect();
+                MotionTable::new(exact, t, end, &breaks)
+            }),
         };
         let base = |tau: f64, out: &mut [f64; 6]| match &table {
             Some(table) => table.eval(tau, out),

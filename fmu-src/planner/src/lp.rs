@@ -104,6 +104,11 @@ pub struct Lp {
     pub rows: Vec<f64>,
     /// Row lower bounds (`-inf` for none).
     pub row_lo: Vec<f64>,
+    /// Spreads `g_i >= 0` of the rows on the last variable `x_{n-1}` (empty: none): row `i`
+    /// stands for `r_i^T x - g_i x_{n-1} <= hi_i` and `r_i^T x + g_i x_{n-1} >= lo_i`, i.e.
+    /// `|r_i^T x - b| <= g_i x_{n-1}` for `lo_i = hi_i = b` (a limit on both sides of a rate
+    /// in one row: one activity `r_i^T x` serves both sides).
+    pub spread: Vec<f64>,
     /// Row upper bounds (`+inf` for none).
     pub row_hi: Vec<f64>,
     /// Equality normals, `k n` values.
@@ -228,17 +233,19 @@ impl Lu {
 
 /// What the search for the entering constraint needs of every row, computed once per solve:
 /// the rows by columns (the activities `R x` as `n` sweeps over `m` contiguous values, which
-/// vectorize, instead of `m` dots of length `n`), `1 / |r_i|` and the excess thresholds
-/// `FEASIBILITY_TOLERANCE (|r_i| + |b|)` of both sides (infinite for a side without a bound).
+/// vectorize, instead of `m` dots of length `n`), the spreads times the last variable are
+/// subtracted per side; `1 / |a|` of each side's normal and the excess thresholds
+/// `FEASIBILITY_TOLERANCE (|a| + |b|)` (infinite for a side without a bound).
 struct Pricing {
     columns: Vec<f64>,
-    inv_norm: Vec<f64>,
+    inv_norm_hi: Vec<f64>,
+    inv_norm_lo: Vec<f64>,
     threshold_hi: Vec<f64>,
     threshold_lo: Vec<f64>,
 }
 
 impl Pricing {
-    fn new(lp: &Lp, row_norm: &[f64]) -> Pricing {
+    fn new(lp: &Lp, (norm_hi, norm_lo): (Vec<f64>, Vec<f64>)) -> Pricing {
         let threshold = |b: f64, norm: f64| {
             if b.is_finite() {
                 FEASIBILITY_TOLERANCE * (norm + b.abs())
@@ -255,18 +262,103 @@ impl Pricing {
         }
         Pricing {
             columns,
-            inv_norm: row_norm.iter().map(|v| 1.0 / v).collect(),
-            threshold_hi: row_norm
+            threshold_hi: norm_hi
                 .iter()
                 .zip(&lp.row_hi)
                 .map(|(&n, &b)| threshold(b, n))
                 .collect(),
-            threshold_lo: row_norm
+            threshold_lo: norm_lo
                 .iter()
                 .zip(&lp.row_lo)
                 .map(|(&n, &b)| threshold(b, n))
                 .collect(),
+            inv_norm_hi: norm_hi.iter().map(|v| 1.0 / v).collect(),
+            inv_norm_lo: norm_lo.iter().map(|v| 1.0 / v).collect(),
         }
+    }
+}
+
+/// Iterations between two factorizations of the active set: in between, its inverse is
+/// updated by the rank-one formula of each replaced row.
+pub const REFACTOR_INTERVAL: usize = 32;
+
+/// The inverse `B = A_W^{-1}` of the active set's normals (each scaled to unit length, as
+/// [`Lp::factor`] scales them) and the scaled right-hand sides `b_W`: the vertex is `x = B
+/// b_W`, the multipliers `-B^T c`, the entering normal in the active set's coordinates `B^T
+/// a`. Replacing row `w` by a normal `a` (unit length) with `u = B^T a` updates it as
+/// `B' = B - B e_w (u - e_w)^T / u_w` (Sherman-Morrison: `a_w^T B = e_w^T`), `O(n^2)` instead
+/// of a new factorization's `O(n^3)`; after [`REFACTOR_INTERVAL`] updates it is factorized
+/// afresh, and an optimum found through updates is confirmed with a fresh factorization.
+struct Inverse {
+    n: usize,
+    /// `B`, row-major.
+    inv: Vec<f64>,
+    b: Vec<f64>,
+    /// Rows replaced since the factorization.
+    updates: usize,
+}
+
+impl Inverse {
+    fn new(lp: &Lp, active: &[Constraint]) -> Option<Inverse> {
+        let (lu, b) = lp.factor(active)?;
+        let n = lp.n;
+        let mut inv = vec![0.0; n * n];
+        let mut e = vec![0.0; n];
+        for k in 0..n {
+            e.fill(0.0);
+            e[k] = 1.0;
+            for (i, v) in lu.solve(&e).into_iter().enumerate() {
+                inv[i * n + k] = v;
+            }
+        }
+        Some(Inverse {
+            n,
+            inv,
+            b,
+            updates: 0,
+        })
+    }
+
+    /// `B b_W`: the vertex.
+    fn solve(&self) -> Vec<f64> {
+        self.inv
+            .chunks_exact(self.n)
+            .map(|row| row.iter().zip(&self.b).map(|(a, b)| a * b).sum())
+            .collect()
+    }
+
+    /// `B^T v`.
+    fn solve_transposed(&self, v: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.n];
+        for (row, vi) in self.inv.chunks_exact(self.n).zip(v) {
+            for (o, r) in out.iter_mut().zip(row) {
+                *o += r * vi;
+            }
+        }
+        out
+    }
+
+    /// Row `w` replaced by the normal `a` (any length) with right-hand side `rhs` and `u = B^T
+    /// a`; false when the pivot is not usable (the caller factorizes afresh).
+    fn replace(&mut self, w: usize, a: &[f64], rhs: f64, u: &[f64]) -> bool {
+        let n = self.n;
+        let norm = a.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let pivot = u[w] / norm;
+        if !(norm > 0.0 && pivot.is_finite() && pivot != 0.0) {
+            return false;
+        }
+        let column: Vec<f64> = (0..n).map(|i| self.inv[i * n + w]).collect();
+        let scale = 1.0 / (norm * pivot);
+        for (row, d) in self.inv.chunks_exact_mut(n).zip(&column) {
+            let f = d * scale;
+            for (k, r) in row.iter_mut().enumerate() {
+                let uk = if k == w { u[k] - norm } else { u[k] };
+                *r -= f * uk;
+            }
+        }
+        self.b[w] = rhs / norm;
+        self.updates += 1;
+        true
     }
 }
 
@@ -285,6 +377,11 @@ impl Lp {
     /// Number of equalities.
     pub fn equality_count(&self) -> usize {
         self.eq_rhs.len()
+    }
+
+    /// The spread `g_i` of row `i` (0 without spreads).
+    fn spread_of(&self, i: usize) -> f64 {
+        self.spread.get(i).copied().unwrap_or(0.0)
     }
 
     fn row(&self, i: usize) -> &[f64] {
@@ -311,6 +408,14 @@ impl Lp {
                 "{} rows of data for {m} lower and {} upper bounds",
                 self.rows.len() as f64 / n as f64,
                 self.row_hi.len()
+            ));
+        }
+        if !(self.spread.is_empty()
+            || (self.spread.len() == m && self.spread.iter().all(|g| g.is_finite() && *g >= 0.0)))
+        {
+            return bad(format!(
+                "{} spreads for {m} rows (finite, >= 0)",
+                self.spread.len()
             ));
         }
         let k = self.equality_count();
@@ -354,12 +459,14 @@ impl Lp {
             }
             Constraint::RowUpper(i) => {
                 out.copy_from_slice(self.row(i));
+                out[self.n - 1] -= self.spread_of(i);
                 self.row_hi[i]
             }
             Constraint::RowLower(i) => {
                 for (o, v) in out.iter_mut().zip(self.row(i)) {
                     *o = -v;
                 }
+                out[self.n - 1] -= self.spread_of(i);
                 -self.row_lo[i]
             }
             Constraint::VarUpper(j) => {
@@ -510,27 +617,29 @@ impl Lp {
         let mut a_r = vec![0.0; n];
         let mut best_objective = f64::NEG_INFINITY;
         let mut stalled = 0usize;
-        let row_norm = self.row_norms();
-        let pricing = Pricing::new(self, &row_norm);
+        let pricing = Pricing::new(self, self.row_norms());
         let mut activity = vec![0.0; m];
         let mut restarted = false;
+        let minus_c: Vec<f64> = self.cost.iter().map(|v| -v).collect();
+        let mut inverse: Option<Inverse> = None;
         for iteration in 0..cap {
-            let (lu, b) = match self.factor(&active) {
-                Some(f) => f,
-                None if !restarted => {
-                    restarted = true;
-                    active = self.cold_start()?;
-                    stalled = 0;
-                    best_objective = f64::NEG_INFINITY;
-                    match self.factor(&active) {
-                        Some(f) => f,
-                        None => return Err(singular()),
+            let fresh = match inverse.take() {
+                Some(inv) if inv.updates < REFACTOR_INTERVAL => inv,
+                _ => match Inverse::new(self, &active) {
+                    Some(inv) => inv,
+                    None if !restarted => {
+                        restarted = true;
+                        active = self.cold_start()?;
+                        stalled = 0;
+                        best_objective = f64::NEG_INFINITY;
+                        Inverse::new(self, &active).ok_or_else(singular)?
                     }
-                }
-                None => return Err(singular()),
+                    None => return Err(singular()),
+                },
             };
-            let x = lu.solve(&b);
-            let lambda = self.multipliers(&lu);
+            let inv = inverse.insert(fresh);
+            let x = inv.solve();
+            let lambda = inv.solve_transposed(&minus_c);
             let objective: f64 = self.cost.iter().zip(&x).map(|(c, v)| c * v).sum();
             if self.objective_cutoff.is_some_and(|c| objective > c) {
                 return Err(LpError::Cutoff {
@@ -548,6 +657,12 @@ impl Lp {
             let bland = stalled > 2 * n;
             let enter = self.entering(&x, &pricing, &mut activity, bland);
             let Some(entering) = enter else {
+                if inv.updates > 0 {
+                    // An optimum seen through updates: confirmed with a fresh factorization
+                    // (the returned vertex is as accurate as a factorized one).
+                    inverse = None;
+                    continue;
+                }
                 return Ok(LpSolution {
                     x,
                     objective,
@@ -557,8 +672,8 @@ impl Lp {
                     warm: used_warm,
                 });
             };
-            self.constraint(entering, &mut a_r);
-            let u = lu.solve_transposed(&a_r);
+            let b_r = self.constraint(entering, &mut a_r);
+            let u = inv.solve_transposed(&a_r);
             let Some(w) = self.leaving(&active, &lambda, &u, bland) else {
                 return Err(LpError::Infeasible {
                     constraint: entering,
@@ -566,6 +681,9 @@ impl Lp {
                 });
             };
             active[w] = entering;
+            if !inv.replace(w, &a_r, b_r, &u) {
+                inverse = None;
+            }
         }
         Err(LpError::IterationLimit { iterations: cap })
     }
@@ -656,17 +774,25 @@ impl Lp {
         None
     }
 
-    /// Euclidean norm of every row (1 for a zero row), for the scaled violations.
-    fn row_norms(&self) -> Vec<f64> {
-        let mut row_norm: Vec<f64> = (0..self.row_count())
-            .map(|i| self.row(i).iter().map(|v| v * v).sum::<f64>().sqrt())
-            .collect();
-        row_norm.iter_mut().for_each(|v| {
-            if *v == 0.0 {
-                *v = 1.0
+    /// Euclidean norms of every row's upper and lower side (their normals differ by the
+    /// spread; 1 for a zero normal), for the scaled violations.
+    fn row_norms(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.n;
+        let side = |i: usize, sign: f64| {
+            let r = self.row(i);
+            let g = self.spread_of(i);
+            let head: f64 = r[..n - 1].iter().map(|v| v * v).sum();
+            let last = sign * r[n - 1] - g;
+            let norm = (head + last * last).sqrt();
+            if norm == 0.0 {
+                1.0
+            } else {
+                norm
             }
-        });
-        row_norm
+        };
+        (0..self.row_count())
+            .map(|i| (side(i, 1.0), side(i, -1.0)))
+            .unzip()
     }
 
     /// The entering constraint at the point `x`: the most violated (scaled by the row norms of
@@ -734,17 +860,20 @@ impl Lp {
                 }
             }
         }
+        let x_last = x[self.n - 1];
         let sides = self.row_hi.iter().zip(&self.row_lo);
         let thresholds = pricing.threshold_hi.iter().zip(&pricing.threshold_lo);
         for (i, ((&v, (&hi, &lo)), (&t_hi, &t_lo))) in
             activity.iter().zip(sides).zip(thresholds).enumerate()
         {
+            let widen = self.spread_of(i) * x_last;
             // Infinite sides have infinite thresholds: never violated.
-            if v - hi > t_hi {
-                consider(Constraint::RowUpper(i), v - hi, t_hi, pricing.inv_norm[i]);
+            let (up, down) = (v - widen - hi, lo - v - widen);
+            if up > t_hi {
+                consider(Constraint::RowUpper(i), up, t_hi, pricing.inv_norm_hi[i]);
             }
-            if lo - v > t_lo {
-                consider(Constraint::RowLower(i), lo - v, t_lo, pricing.inv_norm[i]);
+            if down > t_lo {
+                consider(Constraint::RowLower(i), down, t_lo, pricing.inv_norm_lo[i]);
             }
         }
         enter.map(|(c, _)| c)

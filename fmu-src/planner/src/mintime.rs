@@ -557,7 +557,11 @@ impl TimeOptimizer {
             Base::Blend { target, .. } => req.limits.check_position(MoveEnd::Target, target)?,
             Base::Motion(_) => {}
         }
-        let tol = self.settings.tolerance;
+        // On a running plan the duration to a millisecond (see RUNNING_PLAN_TOLERANCE).
+        let tol = match req.base {
+            Base::Motion(_) => self.settings.tolerance.max(RUNNING_PLAN_TOLERANCE),
+            _ => self.settings.tolerance,
+        };
         let basis = Arc::clone(&self.basis);
         self.grid_for(n_terms);
         let points = self.settings.grid_points;
@@ -733,9 +737,17 @@ pub const RUNNING_PLAN_ITERATIONS: usize = 1000;
 
 /// Objective cutoff of a program of a move on a running plan: a dual simplex vertex whose
 /// objective passes it proves the trial infeasible (its `s` is at least that), so the program
-/// stops there. Above 1 by a margin, so that the trials near the shortest duration, whose peak
-/// ratios steer the search, are solved to the optimum.
-pub const RUNNING_PLAN_CUTOFF: f64 = 1.25;
+/// stops there. Well above 1, so that the trials near the shortest duration, whose peak ratios
+/// steer the search's interpolation, are solved to the optimum (with 1.02-1.25 the cut
+/// trials' bounds steered it worse and the search took longer; 1.5-3 were alike).
+pub const RUNNING_PLAN_CUTOFF: f64 = 2.0;
+
+/// Tolerance of the duration of a move on a running plan (a run-time command), s: the larger
+/// of this and [`OptimizerSettings::tolerance`]. Each round of the check between grid points
+/// narrows the bracket again, and on a running plan there are several rounds of programs
+/// with every weight and every point; a millisecond (0.08 % of the paper's move) halves the
+/// programs of those rounds.
+pub const RUNNING_PLAN_TOLERANCE: f64 = 1e-3;
 
 impl Search<'_, '_> {
     /// A move on a running plan ([`Base::Motion`], a run-time command): its programs stop at
@@ -975,15 +987,15 @@ impl Search<'_, '_> {
         for (i, row) in lp.rows.chunks_exact(n).enumerate() {
             let v = dot(row, &x);
             let (lo, hi) = (lp.row_lo[i], lp.row_hi[i]);
-            if row[n - 1] == 0.0 {
+            if lp.spread[i] == 0.0 {
                 // A travel row (no `s`): within its bounds or infeasible.
                 if !(v >= lo - 1e-12 * lo.abs().max(1.0) && v <= hi + 1e-12 * hi.abs().max(1.0)) {
                     return f64::INFINITY;
                 }
                 continue;
             }
-            // A rate row `r^T a - s <= b`: `s >= r^T a - b`.
-            s = s.max(v - hi);
+            // A rate row `|r^T a - b| <= g s`.
+            s = s.max((v - hi).max(lo - v) / lp.spread[i]);
         }
         if s.is_finite() {
             s
@@ -1109,10 +1121,11 @@ impl Search<'_, '_> {
         };
         let travel = l.has_travel();
         let points = self.coarse.unwrap_or(self.grid.len());
-        let per_point = 2 * (1..=3).filter(|k| l.rate(*k) > 0.0).count() + usize::from(travel);
+        let per_point = (1..=3).filter(|k| l.rate(*k) > 0.0).count() + usize::from(travel);
         lp.rows.reserve(points * per_point * n);
         lp.row_lo.reserve(points * per_point);
         lp.row_hi.reserve(points * per_point);
+        lp.spread.reserve(points * per_point);
         let mut cont = vec![0.0; 6 * nv];
         let mut g = [0.0; MAX_ORDER + 1];
         let mut floor = 0.0f64;
@@ -1171,19 +1184,20 @@ impl Search<'_, '_> {
                         continue;
                     }
                 }
-                for sign in [1.0, -1.0] {
-                    lp.rows
-                        .extend(cont[k * nv..(k + 1) * nv].iter().map(|v| sign * v / lk));
-                    lp.rows.push(-1.0);
-                    lp.row_lo.push(f64::NEG_INFINITY);
-                    lp.row_hi.push(-sign * off[k] / lk);
-                }
+                // `|off + cont a| / L_k <= s`: one row spread by `s` on both sides.
+                lp.rows
+                    .extend(cont[k * nv..(k + 1) * nv].iter().map(|v| v / lk));
+                lp.rows.push(0.0);
+                lp.row_lo.push(-off[k] / lk);
+                lp.row_hi.push(-off[k] / lk);
+                lp.spread.push(1.0);
             }
             if travel {
                 lp.rows.extend_from_slice(&cont[..nv]);
                 lp.rows.push(0.0);
                 lp.row_lo.push(l.position_min - off[0]);
                 lp.row_hi.push(l.position_max - off[0]);
+                lp.spread.push(0.0);
             }
         }
         (lp, floor)

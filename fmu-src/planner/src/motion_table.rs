@@ -30,11 +30,27 @@ pub const DERIVATIVES: usize = 6;
 /// Degree of every piece's interpolant.
 pub const DEGREE: usize = 23;
 
-/// Pieces of equal width before bisection.
+/// Pieces of equal width before bisection (a segment between two breaks has as many as the
+/// cells of this width it spans, at least one).
 pub const MIN_PIECES: usize = 8;
+
+/// Most breaks of one table.
+pub const MAX_BREAKS: usize = 64;
 
 /// Most bisections of a piece (down to `1 / (MIN_PIECES 2^MAX_BISECTIONS)` of the interval).
 pub const MAX_BISECTIONS: usize = 8;
+
+/// The tail test of each derivative: [`TAIL_TOLERANCE`] for `f` to `f'''`; `f^(4)` and `f^(5)`
+/// only bound the curvature in the search's check between grid points, where 1e-9 of their
+/// peaks is plenty.
+pub const TAIL_TOLERANCES: [f64; DERIVATIVES] = [
+    TAIL_TOLERANCE,
+    TAIL_TOLERANCE,
+    TAIL_TOLERANCE,
+    TAIL_TOLERANCE,
+    1e-9,
+    1e-9,
+];
 
 /// Most exact evaluations of one table (a motion that needs more is not tabled: about a third
 /// of what the search's evaluations would cost).
@@ -51,9 +67,10 @@ pub struct MotionTable {
     rest_from: f64,
     /// `MIN_PIECES / (rest_from - start)`, 1/s.
     scale: f64,
-    /// The leaves of piece `i`: `first_leaf[i] .. first_leaf[i + 1]`.
+    /// For each of the [`MIN_PIECES`] cells of equal width, the leaf that holds its left end
+    /// (the lookup starts there).
     first_leaf: Vec<usize>,
-    /// Each leaf's left end and `2 / width`, in units of a piece.
+    /// Each leaf's left end and `2 / width`, in units of a cell, in order.
     leaves: Vec<(f64, f64)>,
     /// `DEGREE + 1` coefficient rows per leaf.
     coeffs: Vec<[f64; DERIVATIVES]>,
@@ -65,21 +82,42 @@ pub struct MotionTable {
 
 impl MotionTable {
     /// The table of `exact` (which fills `f .. f^(5)` at a time) on `[start, rest_from]`, s,
-    /// with the motion `exact(rest_from)` from `rest_from` on; `None` when the interval is
-    /// empty or not finite, a value is not finite, or a piece does not converge within
-    /// [`MAX_BISECTIONS`] and [`MAX_EVALUATIONS`].
+    /// with the motion `exact(rest_from)` from `rest_from` on, and no piece across a time of
+    /// `breaks` (the ends of running moves, where the motion is smooth but not analytic; times
+    /// outside `(start, rest_from)` are ignored, at most [`MAX_BREAKS`] are used); `None` when
+    /// the interval is empty or not finite, a value is not finite, or a piece does not converge
+    /// within [`MAX_BISECTIONS`] and [`MAX_EVALUATIONS`].
     pub fn new(
         exact: impl Fn(f64, &mut [f64; DERIVATIVES]),
         start: f64,
         rest_from: f64,
+        breaks: &[f64],
     ) -> Option<MotionTable> {
         let length = rest_from - start;
         if !(start.is_finite() && length.is_finite() && length > 0.0) {
             return None;
         }
         let m = DEGREE + 1;
-        let pieces = MIN_PIECES;
-        let width = length / pieces as f64;
+        // Positions in units of a cell of the lookup grid: x = (t - start) MIN_PIECES / length.
+        let width = length / MIN_PIECES as f64;
+        let mut ends: Vec<f64> = breaks
+            .iter()
+            .filter(|t| **t > start + 1e-9 * length && **t < rest_from - 1e-9 * length)
+            .take(MAX_BREAKS)
+            .map(|t| (t - start) / width)
+            .collect();
+        ends.sort_by(f64::total_cmp);
+        ends.dedup();
+        ends.push(MIN_PIECES as f64);
+        // The pieces: each segment between breaks in pieces of at most one cell.
+        let mut pieces: Vec<(f64, f64)> = Vec::with_capacity(MIN_PIECES + 2 * ends.len());
+        let mut from = 0.0f64;
+        for &to in &ends {
+            let count = (to - from).ceil().max(1.0) as usize;
+            let w = (to - from) / count as f64;
+            pieces.extend((0..count).map(|i| (from + i as f64 * w, w)));
+            from = to;
+        }
         let nodes: Vec<f64> = (0..m)
             .map(|j| (PI * (j as f64 + 0.5) / m as f64).cos())
             .collect();
@@ -93,14 +131,14 @@ impl MotionTable {
             }
             out.iter().flatten().all(|v| v.is_finite())
         };
-        // The nodes of the equal pieces first: the peaks the tails are measured against.
-        let mut values = vec![[0.0; DERIVATIVES]; pieces * m];
-        for (i, piece) in values.chunks_exact_mut(m).enumerate() {
-            if !values_on(i as f64, 1.0, piece) {
+        // The nodes of the pieces first: the peaks the tails are measured against.
+        let mut values = vec![[0.0; DERIVATIVES]; pieces.len() * m];
+        for (&(a, w), piece) in pieces.iter().zip(values.chunks_exact_mut(m)) {
+            if !values_on(a, w, piece) {
                 return None;
             }
         }
-        let mut evaluations = pieces * m;
+        let mut evaluations = pieces.len() * m;
         let mut peak = [0.0f64; DERIVATIVES];
         for v in &values {
             for (p, q) in peak.iter_mut().zip(v) {
@@ -123,19 +161,18 @@ impl MotionTable {
             rows[m - 2..].iter().all(|row| {
                 row.iter()
                     .zip(&peak)
-                    .all(|(c, p)| c.abs() <= TAIL_TOLERANCE * p)
+                    .zip(&TAIL_TOLERANCES)
+                    .all(|((c, p), tol)| c.abs() <= tol * p)
             })
         };
-        let mut first_leaf = Vec::with_capacity(pieces + 1);
-        let mut leaves = Vec::with_capacity(2 * pieces);
-        let mut coeffs = Vec::with_capacity(2 * pieces * m);
+        let mut leaves = Vec::with_capacity(2 * pieces.len());
+        let mut coeffs = Vec::with_capacity(2 * pieces.len() * m);
         let mut rows = vec![[0.0; DERIVATIVES]; m];
         let mut half = vec![[0.0; DERIVATIVES]; m];
-        for i in 0..pieces {
-            first_leaf.push(leaves.len());
+        for (i, &(a0, w0)) in pieces.iter().enumerate() {
             // Depth first, left half first, so the leaves come out in order; at most
             // MAX_BISECTIONS + 1 intervals wait.
-            let mut stack = vec![(i as f64, 1.0, 0usize)];
+            let mut stack = vec![(a0, w0, 0usize)];
             while let Some((a, w, depth)) = stack.pop() {
                 let piece: &[[f64; DERIVATIVES]] = if depth == 0 {
                     &values[i * m..(i + 1) * m]
@@ -159,7 +196,15 @@ impl MotionTable {
                 coeffs.extend_from_slice(&rows);
             }
         }
-        first_leaf.push(leaves.len());
+        // For each cell of the lookup grid, the leaf that holds its left end.
+        let mut first_leaf = Vec::with_capacity(MIN_PIECES);
+        let mut l = 0;
+        for c in 0..MIN_PIECES {
+            while l + 1 < leaves.len() && leaves[l + 1].0 <= c as f64 {
+                l += 1;
+            }
+            first_leaf.push(l);
+        }
         let mut rest = [0.0; DERIVATIVES];
         exact(rest_from, &mut rest);
         evaluations += 1;
@@ -169,7 +214,7 @@ impl MotionTable {
         Some(MotionTable {
             start,
             rest_from,
-            scale: pieces as f64 / length,
+            scale: MIN_PIECES as f64 / length,
             first_leaf,
             leaves,
             coeffs,
@@ -197,8 +242,8 @@ impl MotionTable {
         }
         let x = ((t - self.start) * self.scale).clamp(0.0, MIN_PIECES as f64);
         let i = (x as usize).min(MIN_PIECES - 1);
-        let (mut l, last) = (self.first_leaf[i], self.first_leaf[i + 1] - 1);
-        while l < last && self.leaves[l + 1].0 <= x {
+        let mut l = self.first_leaf[i];
+        while l + 1 < self.leaves.len() && self.leaves[l + 1].0 <= x {
             l += 1;
         }
         let (left, two_over_width) = self.leaves[l];

@@ -1,8 +1,9 @@
 //! The running motion's table (`planner::motion_table`), which a minimal command's search reads
 //! instead of the chain's exact jets, against those jets: over the running moves of a chain of
-//! minimal moves at 20,000 random times, every derivative `f .. f^(5)` within 1e-11 of its
-//! largest magnitude (the table's tail test is 1e-12 of it; the search resolves the limits to
-//! 1e-9 of each), and the exact rest values from the time the chain rests.
+//! minimal moves at 20,000 random times, `f .. f'''` within 1e-11 of their largest magnitudes
+//! and `f^(4)`, `f^(5)` within 1e-8 (the table's tail tests are 1e-12 and 1e-9 of them; the
+//! search resolves the limits to 1e-9 of each), and the exact rest values from the time the
+//! chain rests.
 
 use planner::motion_table::DERIVATIVES;
 use planner::{
@@ -40,7 +41,13 @@ fn the_table_matches_the_exact_running_motion() {
     // From a second command's time (1.2 s, both moves running) to when the chain rests.
     let start = 1.2;
     let rest_from = c.state().steps[0].end().next_up();
-    let table = MotionTable::new(exact, start, rest_from).expect("the table converges");
+    let table = MotionTable::new(
+        exact,
+        start,
+        rest_from,
+        &[1.2802790, c.state().steps[0].end()],
+    )
+    .expect("the table converges");
     println!(
         "{} leaves, {} exact evaluations over [{start}, {rest_from}] s",
         table.leaves(),
@@ -75,8 +82,11 @@ fn the_table_matches_the_exact_running_motion() {
     let relative: Vec<f64> = (0..DERIVATIVES).map(|k| err[k] / peak[k]).collect();
     let shown: Vec<String> = relative.iter().map(|r| format!("{r:.1e}")).collect();
     println!("relative errors f .. f^(5): [{}]", shown.join(", "));
+    // f .. f''' to 1e-11 of their peaks; f^(4), f^(5) (tail test 1e-9: they only bound the
+    // curvature between grid points) to 1e-8.
     for (k, r) in relative.iter().enumerate() {
-        assert!(*r <= 1e-11, "f^({k}): {r:.2e}");
+        let bound = if k < 4 { 1e-11 } else { 1e-8 };
+        assert!(*r <= bound, "f^({k}): {r:.2e} > {bound:.0e}");
     }
     // From the rest on: the exact values (a constant position, every rate exactly zero).
     for t in [rest_from, rest_from + 0.3, 10.0] {
@@ -94,10 +104,10 @@ fn no_table_of_an_empty_or_non_finite_interval() {
     let exact = |t: f64, out: &mut [f64; DERIVATIVES]| {
         c.input_derivatives(t, out);
     };
-    assert!(MotionTable::new(exact, 1.0, 1.0).is_none());
-    assert!(MotionTable::new(exact, 1.0, 0.5).is_none());
-    assert!(MotionTable::new(exact, f64::NAN, 1.0).is_none());
-    assert!(MotionTable::new(exact, 0.0, f64::INFINITY).is_none());
+    assert!(MotionTable::new(exact, 1.0, 1.0, &[]).is_none());
+    assert!(MotionTable::new(exact, 1.0, 0.5, &[]).is_none());
+    assert!(MotionTable::new(exact, f64::NAN, 1.0, &[]).is_none());
+    assert!(MotionTable::new(exact, 0.0, f64::INFINITY, &[]).is_none());
     let nan = |_: f64, out: &mut [f64; DERIVATIVES]| *out = [f64::NAN; DERIVATIVES];
-    assert!(MotionTable::new(nan, 0.0, 1.0).is_none());
+    assert!(MotionTable::new(nan, 0.0, 1.0, &[]).is_none());
 }
