@@ -115,13 +115,17 @@ fn minimal_commands_respect_the_limits_together_and_end_at_rest() {
     }
     // Exact rest between the moves and after the last one; the tip at the targets.
     let mut rest_points = 0;
+    let (mut energy, mut tip_off) = (0.0f64, 0.0f64);
     for r in &rows {
         if r[10] == 0.0 && r[0] > 0.1 {
             rest_points += 1;
             assert!(r[7] <= 1e-20, "energy {} at rest at t = {}", r[7], r[0]);
             assert!((r[1] - r[8]).abs() <= 1e-12, "tip {} at t = {}", r[1], r[0]);
+            energy = energy.max(r[7]);
+            tip_off = tip_off.max((r[1] - r[8]).abs());
         }
     }
+    println!("at rest ({rest_points} points): energy <= {energy:.2e} J, |tip - target| <= {tip_off:.2e} m");
     assert!(rest_points > 3000, "{rest_points} points at rest");
     let last = rows.last().unwrap();
     assert!((last[1] - 0.05).abs() <= 1e-12, "final tip {}", last[1]);

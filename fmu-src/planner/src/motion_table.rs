@@ -5,22 +5,24 @@
 //! evaluates the running motion at every grid point of every trial duration: about 12,000 to
 //! 14,000 evaluations per command, each an exact jet of order `2N + 5` of every running move
 //! (about 4 us for the paper's beam). The motion is smooth on `[t1, t_rest]` and constant
-//! after `t_rest`, so the search gets it from this table instead: [`MIN_PIECES`] pieces of
-//! equal width on `[t1, t_rest]`, on each the Chebyshev interpolant of degree [`DEGREE`] of
-//! every derivative at the Chebyshev points of the first kind (the construction of
+//! after `t_rest`, so the search gets it from this table instead: `[t1, t_rest]` cut at the
+//! ends of the running moves, each segment in pieces of at most `1 / MIN_PIECES` of the
+//! interval ([`MIN_PIECES`]), on each the Chebyshev interpolant of degree [`DEGREE`] of every
+//! derivative at the Chebyshev points of the first kind (the construction of
 //! [`crate::unit_table`]); a piece whose last two coefficients of some derivative exceed
-//! [`TAIL_TOLERANCE`] times that derivative's largest magnitude at the nodes is bisected, at
-//! most [`MAX_BISECTIONS`] times (the running moves' ends, where every derivative of a Gevrey
-//! transition vanishes, are where pieces are halved). A table that does not converge is not
-//! used (the search takes the exact motion).
+//! [`TAIL_TOLERANCES`] times that derivative's largest magnitude at the nodes is bisected, at
+//! most [`MAX_BISECTIONS`] times (the last tenths of a second of each running move, where its
+//! transition flattens out, are where pieces are halved). A table that does not converge is
+//! not used (the search takes the exact motion).
 //!
 //! The table's errors are far below what the search resolves: the limits hold to
-//! [`crate::mintime::LIMIT_TOLERANCE`] (`1e-9`) of each limit, the table is within about
-//! `TAIL_TOLERANCE` (`1e-12`) of each derivative's peak, and the running motion meets the
-//! limits itself, so its peaks are at most the limits. `tests/motion_table.rs` measures it
-//! against the exact motion: with two minimal moves running, 2.2e-15 (`f`) to 2.2e-13
-//! (`f^(5)`) of each derivative's peak at 20,000 times, from 28 leaves and 1,153 exact
-//! evaluations.
+//! [`crate::mintime::LIMIT_TOLERANCE`] (`1e-9`) of each limit, the table of `f .. f'''` is
+//! within about [`TAIL_TOLERANCE`] (`1e-12`) of each derivative's peak, and the running motion
+//! meets the limits itself, so its peaks are at most the limits (`f^(4)`, `f^(5)` only bound
+//! the curvature in the check between grid points). `tests/motion_table.rs` measures it
+//! against the exact motion: with two minimal moves running, 2.1e-15 (`f`) to 8.8e-14
+//! (`f'''`) of each derivative's peak at 20,000 times, 1.2e-12 and 9.0e-12 for `f^(4)` and
+//! `f^(5)` (held to [`TAIL_TOLERANCES`]), from 23 leaves and 889 exact evaluations.
 
 use std::f64::consts::PI;
 
