@@ -611,14 +611,40 @@ fn model_exchange_bad_calls_are_errors_and_change_nothing() {
             );
             illegal(inst.call0("fmi3EnterEventMode"), "fmi3EnterEventMode");
             illegal(inst.call0("fmi3EnterStepMode"), "fmi3EnterStepMode");
+            // FMI 3.0 (unlike 2.0) has no nominals before Initialization Mode.
+            illegal(
+                get_n(c, x.as_mut_ptr(), nx),
+                "fmi3GetNominalsOfContinuousStates",
+            );
+            let mut count = usize::MAX;
+            assert_eq!(
+                number(c, &mut count),
+                OK,
+                "{name}: number when instantiated"
+            );
+            assert_eq!(count, nx);
+            assert_eq!(inst.enter_init(0.5, None), OK);
+            illegal(set_x(c, x.as_ptr(), nx), "fmi3SetContinuousStates");
+            // Initialization Mode: nominals, derivatives and the number (FMI 3.0 section 2.3.3).
             assert_eq!(
                 get_n(c, x.as_mut_ptr(), nx),
                 OK,
-                "{name}: nominals when instantiated"
+                "{name}: nominals in Initialization Mode"
             );
             assert!(x[..nx].iter().all(|v| *v > 0.0));
-            assert_eq!(inst.enter_init(0.5, None), OK);
-            illegal(set_x(c, x.as_ptr(), nx), "fmi3SetContinuousStates");
+            assert_eq!(
+                get_d(c, x.as_mut_ptr(), nx),
+                OK,
+                "{name}: derivatives in Initialization Mode"
+            );
+            assert!(x[..nx].iter().all(|v| v.is_finite()));
+            count = usize::MAX;
+            assert_eq!(
+                number(c, &mut count),
+                OK,
+                "{name}: number in Initialization Mode"
+            );
+            assert_eq!(count, nx);
             assert_eq!(inst.call0("fmi3ExitInitializationMode"), OK);
             // Event Mode: no states set, no integrator step, no steps.
             illegal(set_x(c, x.as_ptr(), nx), "fmi3SetContinuousStates");

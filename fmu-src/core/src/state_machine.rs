@@ -150,6 +150,17 @@ pub enum Function {
     GetDerivatives,
     /// `fmi2GetNominalsOfContinuousStates` (Model Exchange)
     GetNominals,
+    /// `fmi3GetContinuousStateDerivatives` (Model Exchange): FMI 3.0 allows it in
+    /// Initialization Mode too (FMI 3.0 section 2.3.3).
+    Fmi3GetDerivatives,
+    /// `fmi3GetNominalsOfContinuousStates` (Model Exchange): in Initialization Mode and the
+    /// Initialized and Terminated states, not in Instantiated (FMI 3.0 sections 2.3.3-2.3.5,
+    /// 2.3.9).
+    Fmi3GetNominals,
+    /// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators` (Model Exchange): in
+    /// every state of an instance (the standard names Instantiated and Event Mode; the
+    /// reference FMUs accept any state, and so does this one).
+    Fmi3GetNumberOf,
 }
 
 impl Function {
@@ -180,6 +191,10 @@ impl Function {
             Function::GetContinuousStates => INIT | EVT | CONT | TERM | ERR,
             Function::GetDerivatives => EVT | CONT | TERM | ERR,
             Function::GetNominals => INST | EVT | CONT | TERM | ERR,
+            Function::Fmi3GetDerivatives | Function::Fmi3GetNominals => {
+                INIT | EVT | CONT | TERM | ERR
+            }
+            Function::Fmi3GetNumberOf => INST | INIT | EVT | CONT | TERM | ERR,
         }
     }
 
@@ -196,6 +211,9 @@ impl Function {
                 | Function::GetContinuousStates
                 | Function::GetDerivatives
                 | Function::GetNominals
+                | Function::Fmi3GetDerivatives
+                | Function::Fmi3GetNominals
+                | Function::Fmi3GetNumberOf
         )
     }
 
@@ -276,6 +294,9 @@ impl Function {
             Function::GetContinuousStates => "fmi2GetContinuousStates",
             Function::GetDerivatives => "fmi2GetDerivatives",
             Function::GetNominals => "fmi2GetNominalsOfContinuousStates",
+            Function::Fmi3GetDerivatives => "fmi3GetContinuousStateDerivatives",
+            Function::Fmi3GetNominals => "fmi3GetNominalsOfContinuousStates",
+            Function::Fmi3GetNumberOf => "fmi3GetNumberOfContinuousStates",
         }
     }
 }
@@ -394,10 +415,25 @@ mod tests {
                 Terminated,
                 Error,
             ],
+            Function::Fmi3GetDerivatives | Function::Fmi3GetNominals => &[
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ],
+            Function::Fmi3GetNumberOf => &[
+                Instantiated,
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ],
         }
     }
 
-    const FUNCTIONS: [Function; 25] = [
+    const FUNCTIONS: [Function; 28] = [
         Function::SetDebugLogging,
         Function::FreeInstance,
         Function::SetupExperiment,
@@ -423,6 +459,9 @@ mod tests {
         Function::GetContinuousStates,
         Function::GetDerivatives,
         Function::GetNominals,
+        Function::Fmi3GetDerivatives,
+        Function::Fmi3GetNominals,
+        Function::Fmi3GetNumberOf,
     ];
 
     #[test]

@@ -1041,7 +1041,7 @@ pub unsafe fn get_derivatives<M: Model>(c: Fmi3Instance, out: *mut f64, n: usize
         get_array::<M>(
             c,
             "fmi3GetContinuousStateDerivatives",
-            Function::GetDerivatives,
+            Function::Fmi3GetDerivatives,
             out,
             n,
             Instance::get_derivatives,
@@ -1075,7 +1075,7 @@ pub unsafe fn get_nominals<M: Model>(c: Fmi3Instance, out: *mut f64, n: usize) -
         get_array::<M>(
             c,
             "fmi3GetNominalsOfContinuousStates",
-            Function::GetNominals,
+            Function::Fmi3GetNominals,
             out,
             n,
             Instance::get_nominals,
@@ -1109,7 +1109,7 @@ pub unsafe fn get_number<M: Model>(c: Fmi3Instance, states: bool, n: *mut usize)
     } else {
         "fmi3GetNumberOfEventIndicators"
     };
-    guard::<M>(c, name, Function::GetNominals, |inst| {
+    guard::<M>(c, name, Function::Fmi3GetNumberOf, |inst| {
         let count = if states { inst.state_count() } else { 0 };
         // SAFETY: checked inside; writable by contract.
         unsafe { put(n, count, "number")? };

@@ -967,15 +967,16 @@ impl<'a> Harness<'a> {
                     let (name, allowed): (&str, &[Phase]) = match k {
                         2 => (
                             "fmi3GetContinuousStateDerivatives",
-                            &[Event, Continuous, Terminated],
+                            &[Init, Event, Continuous, Terminated],
                         ),
                         3 => (
                             "fmi3GetContinuousStates",
                             &[Init, Event, Continuous, Terminated],
                         ),
+                        // FMI 3.0 (unlike 2.0): in Initialization Mode, not in Instantiated.
                         _ => (
                             "fmi3GetNominalsOfContinuousStates",
-                            &[Instantiated, Event, Continuous, Terminated],
+                            &[Init, Event, Continuous, Terminated],
                         ),
                     };
                     note(!in_phase(allowed), "a getter out of its modes");
@@ -1109,7 +1110,7 @@ impl<'a> Harness<'a> {
                     note(n % 13 == 12, "a NULL count");
                     legal = me
                         && why.is_none()
-                        && matches!(phase, Instantiated | Event | Continuous | Terminated);
+                        && matches!(phase, Instantiated | Init | Event | Continuous | Terminated);
                     let p: *mut usize = if n % 13 == 12 { null_mut() } else { &mut got };
                     let st = fmu.f::<GetNumber>(name)(c, p);
                     if done(st) {
