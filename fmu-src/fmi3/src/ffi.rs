@@ -202,6 +202,55 @@ fn refuse_time(vrs: &[u32]) -> Result<(), CallError> {
     Ok(())
 }
 
+/// The logger of a new instance (`function` instantiating it) named `instance_name`; `None`
+/// (the reason logged without a name) when the name is not a string.
+///
+/// # Safety
+/// `instance_name` is NULL or NUL-terminated; `log_message` and `instance_environment` as
+/// the instantiation function's contract.
+unsafe fn instance_logger(
+    function: &str,
+    instance_name: Fmi3String,
+    logging_on: Fmi3Boolean,
+    instance_environment: Fmi3InstanceEnvironment,
+    log_message: Option<LogMessageCallback>,
+) -> Option<Logger> {
+    // SAFETY: NULL checked inside; NUL-terminated by contract.
+    let name = match unsafe { c_str(instance_name, "instanceName") } {
+        Ok(n) => n.unwrap_or("?").to_owned(),
+        Err(e) => {
+            let sink = CallbackSink::new(log_message, instance_environment, "");
+            Logger::new(Box::new(sink), true).error(&format!("{function}: {e}"));
+            return None;
+        }
+    };
+    let sink = CallbackSink::new(log_message, instance_environment, &name);
+    Some(Logger::new(Box::new(sink), logging_on != FMI3_FALSE))
+}
+
+/// The model's instantiation token if `token` is it; `None` (the reason logged) otherwise.
+///
+/// # Safety
+/// `token` is NULL or NUL-terminated.
+unsafe fn token_of<M: Model>(function: &str, token: Fmi3String, logger: &Logger) -> Option<String> {
+    let expected = M::DEFINITION.guid();
+    // SAFETY: NULL checked inside; NUL-terminated by contract.
+    match unsafe { c_str(token, "instantiationToken") } {
+        Ok(Some(g)) if g == expected => Some(expected),
+        Ok(g) => {
+            logger.error(&format!(
+                "{function}: wrong instantiationToken {:?}, this FMU has {expected}",
+                g.unwrap_or("(not UTF-8)")
+            ));
+            None
+        }
+        Err(e) => {
+            logger.error(&format!("{function}: {e}"));
+            None
+        }
+    }
+}
+
 /// `fmi3InstantiateCoSimulation`: NULL on any refusal (logged through the logger when there is
 /// one). Event Mode, early return and intermediate variables are refused: the FMU declares
 /// `hasEventMode`, `mightReturnEarlyFromDoStep` and `providesIntermediateUpdate` false.
@@ -221,17 +270,18 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
 ) -> Fmi3Instance {
     const NAME: &str = "fmi3InstantiateCoSimulation";
     let result = catch(|| {
-        // SAFETY: NULL checked inside; NUL-terminated by contract.
-        let name = match unsafe { c_str(instance_name, "instanceName") } {
-            Ok(n) => n.unwrap_or("?").to_owned(),
-            Err(e) => {
-                let sink = CallbackSink::new(log_message, instance_environment, "");
-                Logger::new(Box::new(sink), true).error(&format!("{NAME}: {e}"));
-                return std::ptr::null_mut();
-            }
+        // SAFETY: the contract of this function.
+        let Some(logger) = (unsafe {
+            instance_logger(
+                NAME,
+                instance_name,
+                logging_on,
+                instance_environment,
+                log_message,
+            )
+        }) else {
+            return std::ptr::null_mut();
         };
-        let sink = CallbackSink::new(log_message, instance_environment, &name);
-        let logger = Logger::new(Box::new(sink), logging_on != FMI3_FALSE);
         if event_mode_used != FMI3_FALSE {
             logger.error(&format!(
                 "{NAME}: eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\")"
@@ -246,22 +296,10 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             ));
             return std::ptr::null_mut();
         }
-        let expected = M::DEFINITION.guid();
-        // SAFETY: NULL checked inside; NUL-terminated by contract.
-        match unsafe { c_str(instantiation_token, "instantiationToken") } {
-            Ok(Some(g)) if g == expected => {}
-            Ok(g) => {
-                logger.error(&format!(
-                    "{NAME}: wrong instantiationToken {:?}, this FMU has {expected}",
-                    g.unwrap_or("(not UTF-8)")
-                ));
-                return std::ptr::null_mut();
-            }
-            Err(e) => {
-                logger.error(&format!("{NAME}: {e}"));
-                return std::ptr::null_mut();
-            }
-        }
+        // SAFETY: the contract of this function.
+        let Some(expected) = (unsafe { token_of::<M>(NAME, instantiation_token, &logger) }) else {
+            return std::ptr::null_mut();
+        };
         let inst = Box::new(Instance::<M>::new(logger, expected));
         Box::into_raw(inst).cast()
     });
@@ -292,33 +330,22 @@ pub unsafe fn instantiate_model_exchange<M: Model>(
         };
     }
     let result = catch(|| {
-        // SAFETY: NULL checked inside; NUL-terminated by contract.
-        let name = match unsafe { c_str(instance_name, "instanceName") } {
-            Ok(n) => n.unwrap_or("?").to_owned(),
-            Err(e) => {
-                let sink = CallbackSink::new(log_message, instance_environment, "");
-                Logger::new(Box::new(sink), true).error(&format!("{NAME}: {e}"));
-                return std::ptr::null_mut();
-            }
+        // SAFETY: the contract of this function.
+        let Some(logger) = (unsafe {
+            instance_logger(
+                NAME,
+                instance_name,
+                logging_on,
+                instance_environment,
+                log_message,
+            )
+        }) else {
+            return std::ptr::null_mut();
         };
-        let sink = CallbackSink::new(log_message, instance_environment, &name);
-        let logger = Logger::new(Box::new(sink), logging_on != FMI3_FALSE);
-        let expected = M::DEFINITION.guid();
-        // SAFETY: NULL checked inside; NUL-terminated by contract.
-        match unsafe { c_str(instantiation_token, "instantiationToken") } {
-            Ok(Some(g)) if g == expected => {}
-            Ok(g) => {
-                logger.error(&format!(
-                    "{NAME}: wrong instantiationToken {:?}, this FMU has {expected}",
-                    g.unwrap_or("(not UTF-8)")
-                ));
-                return std::ptr::null_mut();
-            }
-            Err(e) => {
-                logger.error(&format!("{NAME}: {e}"));
-                return std::ptr::null_mut();
-            }
-        }
+        // SAFETY: the contract of this function.
+        let Some(expected) = (unsafe { token_of::<M>(NAME, instantiation_token, &logger) }) else {
+            return std::ptr::null_mut();
+        };
         let inst = Box::new(Instance::<M>::new_for(
             Interface::ModelExchange,
             logger,
