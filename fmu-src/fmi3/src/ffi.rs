@@ -251,6 +251,58 @@ unsafe fn token_of<M: Model>(function: &str, token: Fmi3String, logger: &Logger)
     }
 }
 
+/// What every instantiation function is given besides its interface's own arguments.
+#[derive(Clone, Copy)]
+struct Caller {
+    instance_name: Fmi3String,
+    token: Fmi3String,
+    logging_on: Fmi3Boolean,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Option<LogMessageCallback>,
+}
+
+/// A new instance of `interface` for `caller` (`function` instantiating it): its logger, then
+/// the interface's own checks `refused` (true to refuse, the reason logged through the
+/// logger), then the token; NULL on any refusal or panic.
+///
+/// # Safety
+/// The contract of the instantiation function: the strings NULL or NUL-terminated, the
+/// callback and environment as given by the importer.
+unsafe fn instantiate<M: Model>(
+    function: &str,
+    interface: Interface,
+    caller: Caller,
+    refused: impl FnOnce(&Logger) -> bool,
+) -> Fmi3Instance {
+    let result = catch(|| {
+        // SAFETY: the contract of this function.
+        let logger = unsafe {
+            instance_logger(
+                function,
+                caller.instance_name,
+                caller.logging_on,
+                caller.environment,
+                caller.log_message,
+            )
+        };
+        let Some(logger) = logger else {
+            return std::ptr::null_mut();
+        };
+        if refused(&logger) {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: the contract of this function.
+        let Some(expected) = (unsafe { token_of::<M>(function, caller.token, &logger) }) else {
+            return std::ptr::null_mut();
+        };
+        Box::into_raw(Box::new(Instance::<M>::new_for(
+            interface, logger, expected,
+        )))
+        .cast()
+    });
+    result.unwrap_or(std::ptr::null_mut())
+}
+
 /// `fmi3InstantiateCoSimulation`: NULL on any refusal (logged through the logger when there is
 /// one). Event Mode, early return and intermediate variables are refused: the FMU declares
 /// `hasEventMode`, `mightReturnEarlyFromDoStep` and `providesIntermediateUpdate` false.
@@ -269,24 +321,19 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     _intermediate_update: Option<IntermediateUpdateCallback>,
 ) -> Fmi3Instance {
     const NAME: &str = "fmi3InstantiateCoSimulation";
-    let result = catch(|| {
-        // SAFETY: the contract of this function.
-        let Some(logger) = (unsafe {
-            instance_logger(
-                NAME,
-                instance_name,
-                logging_on,
-                instance_environment,
-                log_message,
-            )
-        }) else {
-            return std::ptr::null_mut();
-        };
+    let caller = Caller {
+        instance_name,
+        token: instantiation_token,
+        logging_on,
+        environment: instance_environment,
+        log_message,
+    };
+    let refused = |logger: &Logger| {
         if event_mode_used != FMI3_FALSE {
             logger.error(&format!(
                 "{NAME}: eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\")"
             ));
-            return std::ptr::null_mut();
+            return true;
         }
         if n_required_intermediate_variables != 0 {
             logger.error(&format!(
@@ -294,16 +341,12 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                  given, but this FMU provides no intermediate update \
                  (providesIntermediateUpdate=\"false\")"
             ));
-            return std::ptr::null_mut();
+            return true;
         }
-        // SAFETY: the contract of this function.
-        let Some(expected) = (unsafe { token_of::<M>(NAME, instantiation_token, &logger) }) else {
-            return std::ptr::null_mut();
-        };
-        let inst = Box::new(Instance::<M>::new(logger, expected));
-        Box::into_raw(inst).cast()
-    });
-    result.unwrap_or(std::ptr::null_mut())
+        false
+    };
+    // SAFETY: the contract of this function.
+    unsafe { instantiate::<M>(NAME, Interface::CoSimulation, caller, refused) }
 }
 
 /// `fmi3InstantiateModelExchange`: a Model Exchange instance (the Model Exchange state
@@ -329,31 +372,15 @@ pub unsafe fn instantiate_model_exchange<M: Model>(
             )
         };
     }
-    let result = catch(|| {
-        // SAFETY: the contract of this function.
-        let Some(logger) = (unsafe {
-            instance_logger(
-                NAME,
-                instance_name,
-                logging_on,
-                instance_environment,
-                log_message,
-            )
-        }) else {
-            return std::ptr::null_mut();
-        };
-        // SAFETY: the contract of this function.
-        let Some(expected) = (unsafe { token_of::<M>(NAME, instantiation_token, &logger) }) else {
-            return std::ptr::null_mut();
-        };
-        let inst = Box::new(Instance::<M>::new_for(
-            Interface::ModelExchange,
-            logger,
-            expected,
-        ));
-        Box::into_raw(inst).cast()
-    });
-    result.unwrap_or(std::ptr::null_mut())
+    let caller = Caller {
+        instance_name,
+        token: instantiation_token,
+        logging_on,
+        environment: instance_environment,
+        log_message,
+    };
+    // SAFETY: the contract of this function.
+    unsafe { instantiate::<M>(NAME, Interface::ModelExchange, caller, |_| false) }
 }
 
 /// `fmi3InstantiateModelExchange` of a model without states, and
