@@ -22,9 +22,11 @@
 //! value sets [`Lp::objective_cutoff`]: every vertex is dual feasible, so its objective bounds
 //! the optimum from below.
 //!
-//! `A_W` is factorized afresh at every iteration (`O(n^3)`, `n` is a few tens), so no round-off
-//! accumulates in updates; the cost per iteration is dominated by the `m n` products that find
-//! the most violated row (the activities `R x`, swept by columns). When the objective stalls for `2 n` iterations (degenerate steps) the
+//! The inverse of `A_W` is updated by the rank-one formula of each replaced row (`O(n^2)`, `n`
+//! is a few tens) and factorized afresh every [`REFACTOR_INTERVAL`] iterations and at an
+//! optimum, so round-off cannot accumulate beyond a few updates; the cost per iteration is
+//! dominated by the `m n` products that find the most violated row (the activities `R x`,
+//! swept by columns). When the objective stalls for `2 n` iterations (degenerate steps) the
 //! entering and leaving choices switch to the lowest index (Bland's rule), which cannot cycle.
 
 /// Relative feasibility tolerance: a constraint counts as violated when its distance exceeds
@@ -104,13 +106,13 @@ pub struct Lp {
     pub rows: Vec<f64>,
     /// Row lower bounds (`-inf` for none).
     pub row_lo: Vec<f64>,
+    /// Row upper bounds (`+inf` for none).
+    pub row_hi: Vec<f64>,
     /// Spreads `g_i >= 0` of the rows on the last variable `x_{n-1}` (empty: none): row `i`
     /// stands for `r_i^T x - g_i x_{n-1} <= hi_i` and `r_i^T x + g_i x_{n-1} >= lo_i`, i.e.
     /// `|r_i^T x - b| <= g_i x_{n-1}` for `lo_i = hi_i = b` (a limit on both sides of a rate
     /// in one row: one activity `r_i^T x` serves both sides).
     pub spread: Vec<f64>,
-    /// Row upper bounds (`+inf` for none).
-    pub row_hi: Vec<f64>,
     /// Equality normals, `k n` values.
     pub eq: Vec<f64>,
     /// Equality right-hand sides.
@@ -301,7 +303,11 @@ struct Inverse {
 impl Inverse {
     fn new(lp: &Lp, active: &[Constraint]) -> Option<Inverse> {
         let (lu, b) = lp.factor(active)?;
-        let n = lp.n;
+        Some(Inverse::from_factor(lp.n, &lu, b))
+    }
+
+    /// The inverse from a factorization of [`Lp::factor`] and its scaled right-hand sides.
+    fn from_factor(n: usize, lu: &Lu, b: Vec<f64>) -> Inverse {
         let mut inv = vec![0.0; n * n];
         let mut e = vec![0.0; n];
         for k in 0..n {
@@ -311,12 +317,12 @@ impl Inverse {
                 inv[i * n + k] = v;
             }
         }
-        Some(Inverse {
+        Inverse {
             n,
             inv,
             b,
             updates: 0,
-        })
+        }
     }
 
     /// `B b_W`: the vertex.
@@ -608,7 +614,7 @@ impl Lp {
         self.check()?;
         let n = self.n;
         let m = self.row_count();
-        let (mut active, used_warm) = self.first_vertex(candidates, dual_slack)?;
+        let (mut active, used_warm, mut inverse) = self.first_vertex(candidates, dual_slack)?;
         let cap = if self.max_iterations > 0 {
             self.max_iterations
         } else {
@@ -621,7 +627,6 @@ impl Lp {
         let mut activity = vec![0.0; m];
         let mut restarted = false;
         let minus_c: Vec<f64> = self.cost.iter().map(|v| -v).collect();
-        let mut inverse: Option<Inverse> = None;
         for iteration in 0..cap {
             let fresh = match inverse.take() {
                 Some(inv) if inv.updates < REFACTOR_INTERVAL => inv,
@@ -688,28 +693,30 @@ impl Lp {
         Err(LpError::IterationLimit { iterations: cap })
     }
 
-    /// The first candidate that is a regular, dual feasible vertex (to `dual_slack`) and
-    /// whether it was a candidate; the cold start if none is.
+    /// The first candidate that is a regular, dual feasible vertex (to `dual_slack`), whether
+    /// it was a candidate (or repaired from one), and the inverse of an accepted candidate
+    /// (from the factorization its check made); the cold start if none is.
     fn first_vertex(
         &self,
         candidates: &[&[Constraint]],
         dual_slack: f64,
-    ) -> Result<(Vec<Constraint>, bool), LpError> {
+    ) -> Result<(Vec<Constraint>, bool, Option<Inverse>), LpError> {
         let mut regular: Option<&[Constraint]> = None;
         for w in candidates {
             if self.valid_warm(w) {
-                if let Some((lu, _)) = self.factor(w) {
+                if let Some((lu, b)) = self.factor(w) {
                     if self.dual_feasible(w, &self.multipliers(&lu), dual_slack) {
-                        return Ok((w.to_vec(), true));
+                        let inverse = Inverse::from_factor(self.n, &lu, b);
+                        return Ok((w.to_vec(), true, Some(inverse)));
                     }
                     regular = regular.or(Some(w));
                 }
             }
         }
         if let Some(repaired) = regular.and_then(|w| self.repair(w, dual_slack)) {
-            return Ok((repaired, true));
+            return Ok((repaired, true, None));
         }
-        Ok((self.cold_start()?, false))
+        Ok((self.cold_start()?, false, None))
     }
 
     /// A dual feasible vertex near the regular vertex `w` that is not dual feasible: bounds of
@@ -982,6 +989,51 @@ mod tests {
             }
         }
         lp
+    }
+
+    /// The same program with each pair of rows `(r, -1) <= b`, `(-r, -1) <= -b` written as one
+    /// row `r` spread by `s` ([`Lp::spread`]): the same optimum, from fewer rows.
+    #[test]
+    fn spread_rows_are_their_pairs() {
+        for stretch in [0.7, 1.0, 1.3] {
+            let paired = minimax(0.2, stretch);
+            let n = paired.n;
+            let mut spread = Lp {
+                rows: Vec::new(),
+                row_lo: Vec::new(),
+                row_hi: Vec::new(),
+                ..paired.clone()
+            };
+            for (i, row) in paired.rows.chunks_exact(n).enumerate().step_by(2) {
+                spread.rows.extend_from_slice(&row[..n - 1]);
+                spread.rows.push(0.0);
+                spread.row_lo.push(paired.row_hi[i]);
+                spread.row_hi.push(paired.row_hi[i]);
+                spread.spread.push(1.0);
+            }
+            assert_eq!(spread.row_count() * 2, paired.row_count());
+            let (a, b) = (paired.solve().unwrap(), spread.solve().unwrap());
+            assert!(
+                (a.objective - b.objective).abs() <= 1e-12 * a.objective,
+                "stretch {stretch}: {} vs {}",
+                a.objective,
+                b.objective
+            );
+            for (x, y) in a.x.iter().zip(&b.x) {
+                assert!(
+                    (x - y).abs() <= 1e-8 * (1.0 + x.abs()),
+                    "{:?} vs {:?}",
+                    a.x,
+                    b.x
+                );
+            }
+        }
+        // A spread of the wrong length or sign is refused.
+        let mut bad = minimax(0.0, 1.0);
+        bad.spread = vec![1.0];
+        assert!(matches!(bad.solve(), Err(LpError::BadProblem { .. })));
+        bad.spread = vec![-1.0; bad.row_count()];
+        assert!(matches!(bad.solve(), Err(LpError::BadProblem { .. })));
     }
 
     #[test]
