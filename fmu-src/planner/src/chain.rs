@@ -604,11 +604,7 @@ impl MoveChain {
         let table = match rest {
             Some(_) => None,
             None => self.rest_time(t).and_then(|end| {
-                let cfg = self.planner.config();
-                let lag = self.lag();
-                let breaks: Vec<f64> = std::iter::once(cfg.t0 + cfg.duration)
-                    .chain(self.state.steps.iter().map(|s| s.end() + lag))
-                    .collect();
+                let breaks: Vec<f64> = self.move_ends().collect();
                 MotionTable::new(exact, t, end, &breaks)
             }),
         };
@@ -639,18 +635,19 @@ impl MoveChain {
         })
     }
 
+    /// When the planner's move and each held step's cart motion end, s.
+    fn move_ends(&self) -> impl Iterator<Item = f64> + '_ {
+        let cfg = self.planner.config();
+        let lag = self.lag();
+        std::iter::once(cfg.t0 + cfg.duration)
+            .chain(self.state.steps.iter().map(move |s| s.end() + lag))
+    }
+
     /// The first time from which the chain rests ([`Self::rests_from`]), after `t` (s): the
     /// latest end of the planner's move and the held steps, raised by the few ulps that the
     /// ends' rounding may need; `None` if it does not rest (a `yT` that is not constant).
     fn rest_time(&self, t: f64) -> Option<f64> {
-        let cfg = self.planner.config();
-        let mut end = self
-            .state
-            .steps
-            .iter()
-            .map(|s| s.end() + self.lag())
-            .fold(cfg.t0 + cfg.duration, f64::max)
-            .max(t);
+        let mut end = self.move_ends().fold(t, f64::max);
         for _ in 0..8 {
             if self.rests_from(end) {
                 return Some(end);

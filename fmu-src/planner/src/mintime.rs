@@ -49,7 +49,8 @@
 //! [`SERIES_LIMIT_RATIO`] of `L_k` (k = 1, 2, 3) on the grid, else `N` is raised (up to
 //! [`MAX_TERMS`]) or the move lengthened.
 //!
-//! A move on a running plan ([`Base::Motion`], a run-time command) stops every program whose
+//! A move on a running plan ([`Base::Motion`], a run-time command) is found to
+//! [`RUNNING_PLAN_TOLERANCE`], stops every program whose
 //! dual simplex objective, a lower bound of its optimum, passes [`RUNNING_PLAN_CUTOFF`] (an
 //! infeasible trial), caps its iterations at [`RUNNING_PLAN_ITERATIONS`], and lengthens a move
 //! for the series by stretching its weights (the omitted term then scales exactly like
@@ -889,8 +890,7 @@ impl Search<'_, '_> {
         let mut ratio = self.series_ratio(&hi);
         if ratio > SERIES_LIMIT_RATIO && self.on_running_plan() {
             if let Some(stretched) = self.stretched(&hi, n_terms)? {
-                let r = self.series_ratio(&stretched);
-                return Ok((stretched, r));
+                return Ok(stretched);
             }
         }
         let mut tries = 0;
@@ -931,11 +931,16 @@ impl Search<'_, '_> {
     /// so that duration is `T max_k (ratio_k / SERIES_LIMIT_RATIO)^(1/m_k)` (0.1 % more). The
     /// stretched move is a candidate, not a program's optimum: it is taken if its peak ratio,
     /// on the grid and the extrema between its points ([`Self::refine`]), is within 1 (the
-    /// limits hold; the duration is the series', no longer the limits'); `None` otherwise, and
-    /// the move is lengthened by programs. The limits are rarely binding there (the stretched
+    /// limits hold; the duration is the series', no longer the limits') and its series ratio,
+    /// at the points the check added too, meets [`SERIES_LIMIT_RATIO`]: the move and that
+    /// ratio; `None` otherwise, and the move is lengthened by programs. The limits are rarely binding there (the stretched
     /// move is slower), and a program at the new duration costs hundreds of iterations from a
     /// distant vertex.
-    fn stretched(&mut self, hi: &Trial, n_terms: usize) -> Result<Option<Trial>, LimitError> {
+    fn stretched(
+        &mut self,
+        hi: &Trial,
+        n_terms: usize,
+    ) -> Result<Option<(Trial, f64)>, LimitError> {
         let ratios = self.series_ratios(hi);
         let mut factor = 1.0f64;
         for (k, r) in ratios.iter().enumerate() {
@@ -965,10 +970,11 @@ impl Search<'_, '_> {
             }
         }
         // The points the refinement added may show a larger series term than the grid's.
-        if self.series_ratio(&trial) > SERIES_LIMIT_RATIO {
+        let ratio = self.series_ratio(&trial);
+        if ratio > SERIES_LIMIT_RATIO {
             return Ok(None);
         }
-        Ok(Some(trial))
+        Ok(Some((trial, ratio)))
     }
 
     /// The peak ratio `s` of a trial's own weights at its duration: the largest of the rate
