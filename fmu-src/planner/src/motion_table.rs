@@ -19,12 +19,12 @@
 //! [`crate::mintime::LIMIT_TOLERANCE`] (`1e-9`) of each limit, the table of `f .. f'''` is
 //! within about [`TAIL_TOLERANCE`] (`1e-12`) of each derivative's peak, and the running motion
 //! meets the limits itself, so its peaks are at most the limits (`f^(4)`, `f^(5)` only bound
-//! the curvature in the check between grid points). `tests/motion_table.rs` measures it
-//! against the exact motion: with two minimal moves running, 2.1e-15 (`f`) to 8.8e-14
+//! the curvature in the check between grid points). `tests/chain_minimal.rs` measures it
+//! against the exact motion: with two minimal moves running, 1.9e-15 (`f`) to 1.2e-13
 //! (`f'''`) of each derivative's peak at 20,000 times, 1.2e-12 and 9.0e-12 for `f^(4)` and
 //! `f^(5)` (held to [`TAIL_TOLERANCES`]), from 23 leaves and 889 exact evaluations.
 
-use std::f64::consts::PI;
+use crate::unit_table::{clenshaw, ChebyshevPoints};
 
 /// The derivatives held: `f, f', ..., f^(5)`.
 pub const DERIVATIVES: usize = 6;
@@ -120,15 +120,9 @@ impl MotionTable {
             pieces.extend((0..count).map(|i| (from + i as f64 * w, w)));
             from = to;
         }
-        let nodes: Vec<f64> = (0..m)
-            .map(|j| (PI * (j as f64 + 0.5) / m as f64).cos())
-            .collect();
-        // cos(pi k (j + 1/2) / m) = cos(pi (2j + 1) k / (2m)): a table of cos(pi i / (2m)).
-        let cosines: Vec<f64> = (0..4 * m)
-            .map(|i| (PI * i as f64 / (2 * m) as f64).cos())
-            .collect();
+        let points = ChebyshevPoints::new(m);
         let values_on = |a: f64, w: f64, out: &mut [[f64; DERIVATIVES]]| -> bool {
-            for (o, x) in out.iter_mut().zip(&nodes) {
+            for (o, x) in out.iter_mut().zip(&points.nodes) {
                 exact(start + (a + 0.5 * (1.0 + x) * w) * width, o);
             }
             out.iter().flatten().all(|v| v.is_finite())
@@ -147,18 +141,6 @@ impl MotionTable {
                 *p = p.max(q.abs());
             }
         }
-        let coefficients = |piece: &[[f64; DERIVATIVES]], rows: &mut [[f64; DERIVATIVES]]| {
-            for (k, row) in rows.iter_mut().enumerate() {
-                *row = [0.0; DERIVATIVES];
-                let w = if k == 0 { 1.0 } else { 2.0 } / m as f64;
-                for (j, v) in piece.iter().enumerate() {
-                    let c = cosines[((2 * j + 1) * k) % (4 * m)];
-                    for (r, q) in row.iter_mut().zip(v) {
-                        *r += w * c * q;
-                    }
-                }
-            }
-        };
         let tail = |rows: &[[f64; DERIVATIVES]]| -> bool {
             rows[m - 2..].iter().all(|row| {
                 row.iter()
@@ -185,7 +167,7 @@ impl MotionTable {
                     evaluations += m;
                     &half
                 };
-                coefficients(piece, &mut rows);
+                points.coefficients(piece, &mut rows);
                 if !tail(&rows) {
                     if depth == MAX_BISECTIONS || evaluations + 2 * m > MAX_EVALUATIONS {
                         return None;
@@ -251,6 +233,6 @@ impl MotionTable {
         let (left, two_over_width) = self.leaves[l];
         let xi = (x - left) * two_over_width - 1.0;
         let m = DEGREE + 1;
-        *out = crate::unit_table::clenshaw(&self.coeffs[l * m..(l + 1) * m], xi);
+        *out = clenshaw(&self.coeffs[l * m..(l + 1) * m], xi);
     }
 }

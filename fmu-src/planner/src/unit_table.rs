@@ -129,6 +129,45 @@ fn exact_unit(planner: &Planner, tau: f64) -> [f64; QUANTITIES] {
     outputs_of(planner, &(-planner.bump().jet(tau, order) + 1.0))
 }
 
+/// The `m` Chebyshev points of the first kind `x_j = cos(pi (j + 1/2) / m)` and the cosines
+/// of the discrete cosine sums that give an interpolant's coefficients from its values there
+/// (the construction of a piece of this table and of [`crate::motion_table`]'s).
+pub(crate) struct ChebyshevPoints {
+    /// `x_j`, `j < m`.
+    pub nodes: Vec<f64>,
+    /// `cos(pi i / (2m))`, `i < 4m`: `cos(pi k (j + 1/2) / m) = cos(pi (2j + 1) k / (2m))`.
+    cosines: Vec<f64>,
+}
+
+impl ChebyshevPoints {
+    pub fn new(m: usize) -> ChebyshevPoints {
+        ChebyshevPoints {
+            nodes: (0..m)
+                .map(|j| (PI * (j as f64 + 0.5) / m as f64).cos())
+                .collect(),
+            cosines: (0..4 * m)
+                .map(|i| (PI * i as f64 / (2 * m) as f64).cos())
+                .collect(),
+        }
+    }
+
+    /// The coefficients `a_k = 2/m sum_j v(x_j) cos(pi k (j + 1/2) / m)` (`a_0` halved) of
+    /// every quantity into `rows` (`m` of them) from the values `v` at the nodes.
+    pub fn coefficients<const Q: usize>(&self, values: &[[f64; Q]], rows: &mut [[f64; Q]]) {
+        let m = self.nodes.len();
+        for (k, row) in rows.iter_mut().enumerate() {
+            *row = [0.0; Q];
+            let w = if k == 0 { 1.0 } else { 2.0 } / m as f64;
+            for (j, v) in values.iter().enumerate() {
+                let c = self.cosines[((2 * j + 1) * k) % (4 * m)];
+                for (r, q) in row.iter_mut().zip(v) {
+                    *r += w * c * q;
+                }
+            }
+        }
+    }
+}
+
 /// `sum_k rows[k] T_k(xi)` for every quantity at once (Clenshaw's recurrence; `rows` not
 /// empty): the value of one piece of a piecewise Chebyshev table (also
 /// [`crate::motion_table`]'s).
@@ -185,13 +224,7 @@ impl UnitTable {
         let duration = planner.config().duration;
         let width = duration / pieces as f64;
         let m = degree + 1;
-        let nodes: Vec<f64> = (0..m)
-            .map(|j| (PI * (j as f64 + 0.5) / m as f64).cos())
-            .collect();
-        // cos(pi k (j + 1/2) / m) = cos(pi (2j + 1) k / (2m)): a table of cos(pi i / (2m)).
-        let cosines: Vec<f64> = (0..4 * m)
-            .map(|i| (PI * i as f64 / (2 * m) as f64).cos())
-            .collect();
+        let points = ChebyshevPoints::new(m);
         let order = planner.output_jet_order(TABLE_DERIVATIVES);
         let rest = outputs_of(planner, &crate::jet::Jet::constant(1.0, order));
         // psi(T - t) = 1 - psi(t), so Phi^(k)(T - tau) = (-1)^(k+1) Phi^(k)(tau) for k >= 1 and
@@ -208,7 +241,7 @@ impl UnitTable {
         let mut values = vec![[0.0; QUANTITIES]; pieces * m];
         let mut peak = [0.0f64; QUANTITIES];
         for i in 0..pieces {
-            for (j, x) in nodes.iter().enumerate() {
+            for (j, x) in points.nodes.iter().enumerate() {
                 let v = if 2 * i >= pieces {
                     let mirror = values[(pieces - 1 - i) * m + (m - 1 - j)];
                     std::array::from_fn(|q| rest[q] + sign[q] * mirror[q])
@@ -226,15 +259,7 @@ impl UnitTable {
         }
         let mut coeffs = vec![[0.0; QUANTITIES]; pieces * m];
         for (rows, piece) in coeffs.chunks_exact_mut(m).zip(values.chunks_exact(m)) {
-            for (k, row) in rows.iter_mut().enumerate() {
-                let w = if k == 0 { 1.0 } else { 2.0 } / m as f64;
-                for (j, v) in piece.iter().enumerate() {
-                    let c = cosines[((2 * j + 1) * k) % (4 * m)];
-                    for (r, q) in row.iter_mut().zip(v) {
-                        *r += w * c * q;
-                    }
-                }
-            }
+            points.coefficients(piece, rows);
         }
         Some(UnitTable {
             duration,
