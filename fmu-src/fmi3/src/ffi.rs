@@ -202,55 +202,6 @@ fn refuse_time(vrs: &[u32]) -> Result<(), CallError> {
     Ok(())
 }
 
-/// The logger of a new instance (`function` instantiating it) named `instance_name`; `None`
-/// (the reason logged without a name) when the name is not a string.
-///
-/// # Safety
-/// `instance_name` is NULL or NUL-terminated; `log_message` and `instance_environment` as
-/// the instantiation function's contract.
-unsafe fn instance_logger(
-    function: &str,
-    instance_name: Fmi3String,
-    logging_on: Fmi3Boolean,
-    instance_environment: Fmi3InstanceEnvironment,
-    log_message: Option<LogMessageCallback>,
-) -> Option<Logger> {
-    // SAFETY: NULL checked inside; NUL-terminated by contract.
-    let name = match unsafe { c_str(instance_name, "instanceName") } {
-        Ok(n) => n.unwrap_or("?").to_owned(),
-        Err(e) => {
-            let sink = CallbackSink::new(log_message, instance_environment, "");
-            Logger::new(Box::new(sink), true).error(&format!("{function}: {e}"));
-            return None;
-        }
-    };
-    let sink = CallbackSink::new(log_message, instance_environment, &name);
-    Some(Logger::new(Box::new(sink), logging_on != FMI3_FALSE))
-}
-
-/// The model's instantiation token if `token` is it; `None` (the reason logged) otherwise.
-///
-/// # Safety
-/// `token` is NULL or NUL-terminated.
-unsafe fn token_of<M: Model>(function: &str, token: Fmi3String, logger: &Logger) -> Option<String> {
-    let expected = M::DEFINITION.guid();
-    // SAFETY: NULL checked inside; NUL-terminated by contract.
-    match unsafe { c_str(token, "instantiationToken") } {
-        Ok(Some(g)) if g == expected => Some(expected),
-        Ok(g) => {
-            logger.error(&format!(
-                "{function}: wrong instantiationToken {:?}, this FMU has {expected}",
-                g.unwrap_or("(not UTF-8)")
-            ));
-            None
-        }
-        Err(e) => {
-            logger.error(&format!("{function}: {e}"));
-            None
-        }
-    }
-}
-
 /// What every instantiation function is given besides its interface's own arguments.
 #[derive(Clone, Copy)]
 struct Caller {
@@ -275,26 +226,36 @@ unsafe fn instantiate<M: Model>(
     refused: impl FnOnce(&Logger) -> bool,
 ) -> Fmi3Instance {
     let result = catch(|| {
-        // SAFETY: the contract of this function.
-        let logger = unsafe {
-            instance_logger(
-                function,
-                caller.instance_name,
-                caller.logging_on,
-                caller.environment,
-                caller.log_message,
-            )
+        // SAFETY: NULL checked inside; NUL-terminated by contract.
+        let name = match unsafe { c_str(caller.instance_name, "instanceName") } {
+            Ok(n) => n.unwrap_or("?").to_owned(),
+            Err(e) => {
+                let sink = CallbackSink::new(caller.log_message, caller.environment, "");
+                Logger::new(Box::new(sink), true).error(&format!("{function}: {e}"));
+                return std::ptr::null_mut();
+            }
         };
-        let Some(logger) = logger else {
-            return std::ptr::null_mut();
-        };
+        let sink = CallbackSink::new(caller.log_message, caller.environment, &name);
+        let logger = Logger::new(Box::new(sink), caller.logging_on != FMI3_FALSE);
         if refused(&logger) {
             return std::ptr::null_mut();
         }
-        // SAFETY: the contract of this function.
-        let Some(expected) = (unsafe { token_of::<M>(function, caller.token, &logger) }) else {
-            return std::ptr::null_mut();
-        };
+        let expected = M::DEFINITION.guid();
+        // SAFETY: NULL checked inside; NUL-terminated by contract.
+        match unsafe { c_str(caller.token, "instantiationToken") } {
+            Ok(Some(g)) if g == expected => {}
+            Ok(g) => {
+                logger.error(&format!(
+                    "{function}: wrong instantiationToken {:?}, this FMU has {expected}",
+                    g.unwrap_or("(not UTF-8)")
+                ));
+                return std::ptr::null_mut();
+            }
+            Err(e) => {
+                logger.error(&format!("{function}: {e}"));
+                return std::ptr::null_mut();
+            }
+        }
         Box::into_raw(Box::new(Instance::<M>::new_for(
             interface, logger, expected,
         )))
